@@ -1,0 +1,269 @@
+"""Cell lists and periodic geometry in a Lees–Edwards (tilted) box.
+
+Pure numba kernels on float64 arrays.  The lattice of the sheared box has the
+basis vectors
+
+    a1 = (Lx, 0, 0),   a2 = (shift, Ly, 0),   a3 = (0, 0, Lz),
+
+with ``shift = tilt * Ly`` the x offset of the image one box up in y.
+Fractional coordinates s satisfy x = s1 a1 + s2 a2 + s3 a3.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True)
+def to_fractional(x, Lx, Ly, Lz, shift, out):
+    """Fractional coordinates of x (N,3), wrapped to [0, 1)."""
+    n = x.shape[0]
+    for i in range(n):
+        s2 = x[i, 1] / Ly
+        s1 = (x[i, 0] - shift * s2) / Lx
+        s3 = x[i, 2] / Lz
+        s1 -= np.floor(s1)
+        s2 -= np.floor(s2)
+        s3 -= np.floor(s3)
+        # floor can round up to exactly 1.0 for tiny negative inputs
+        if s1 >= 1.0:
+            s1 = 0.0
+        if s2 >= 1.0:
+            s2 = 0.0
+        if s3 >= 1.0:
+            s3 = 0.0
+        out[i, 0] = s1
+        out[i, 1] = s2
+        out[i, 2] = s3
+    return out
+
+
+@njit(cache=True)
+def wrap_rectangular(x, Lx, Ly, Lz, shift, out):
+    """Wrap x (N,3) into the rectangular primary cell [0,Lx)x[0,Ly)x[0,Lz).
+
+    Crossing the y faces shifts x by the Lees–Edwards offset.
+    """
+    n = x.shape[0]
+    for i in range(n):
+        ny = np.floor(x[i, 1] / Ly)
+        xx = x[i, 0] - ny * shift
+        yy = x[i, 1] - ny * Ly
+        zz = x[i, 2] - np.floor(x[i, 2] / Lz) * Lz
+        xx = xx - np.floor(xx / Lx) * Lx
+        if xx >= Lx:
+            xx = 0.0
+        if yy >= Ly:
+            yy = 0.0
+        if zz >= Lz:
+            zz = 0.0
+        out[i, 0] = xx
+        out[i, 1] = yy
+        out[i, 2] = zz
+    return out
+
+
+@njit(cache=True)
+def minimum_image(d, Lx, Ly, Lz, shift, out):
+    """Shortest lattice-equivalent vector of each displacement d (M,3)."""
+    m = d.shape[0]
+    for p in range(m):
+        s2 = d[p, 1] / Ly
+        s1 = (d[p, 0] - shift * s2) / Lx
+        s3 = d[p, 2] / Lz
+        s1 -= np.round(s1)
+        s2 -= np.round(s2)
+        s3 -= np.round(s3)
+        bx = s1 * Lx + s2 * shift
+        by = s2 * Ly
+        bz = s3 * Lz
+        best = bx * bx + by * by
+        ox = bx
+        oy = by
+        # the rounded point of a tilted lattice is not always the nearest one:
+        # look at the neighbouring images in the shear plane
+        for n1 in range(-1, 2):
+            for n2 in range(-1, 2):
+                cx = bx + n1 * Lx + n2 * shift
+                cy = by + n2 * Ly
+                r2 = cx * cx + cy * cy
+                if r2 < best - 1e-300:
+                    best = r2
+                    ox = cx
+                    oy = cy
+        out[p, 0] = ox
+        out[p, 1] = oy
+        out[p, 2] = bz
+    return out
+
+
+@njit(cache=True)
+def _floordiv(a, b):
+    q = a // b
+    return q, a - q * b
+
+
+@njit(cache=True)
+def _build_cells(s, n1, n2, n3):
+    """Counting sort of particles into n1*n2*n3 cells of fractional space."""
+    n = s.shape[0]
+    ncell = n1 * n2 * n3
+    cell_of = np.empty(n, dtype=np.int64)
+    counts = np.zeros(ncell + 1, dtype=np.int64)
+    for i in range(n):
+        c1 = min(int(s[i, 0] * n1), n1 - 1)
+        c2 = min(int(s[i, 1] * n2), n2 - 1)
+        c3 = min(int(s[i, 2] * n3), n3 - 1)
+        c = (c1 * n2 + c2) * n3 + c3
+        cell_of[i] = c
+        counts[c + 1] += 1
+    for c in range(ncell):
+        counts[c + 1] += counts[c]
+    start = counts.copy()
+    order = np.empty(n, dtype=np.int64)
+    fill = counts[:ncell].copy()
+    for i in range(n):
+        c = cell_of[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return cell_of, start, order
+
+
+@njit(cache=True)
+def _visit(
+    i,
+    s,
+    Lx,
+    Ly,
+    Lz,
+    shift,
+    rc2,
+    n1,
+    n2,
+    n3,
+    m1,
+    m2,
+    m3,
+    start,
+    order,
+    cell_of,
+    write,
+    base,
+    out_j,
+    out_d,
+    out_img,
+):
+    """Count (write=False) or store (write=True) the pair images of particle i."""
+    c = cell_of[i]
+    c1 = c // (n2 * n3)
+    c2 = (c // n3) % n2
+    c3 = c % n3
+    k = 0
+    for o1 in range(-m1, m1 + 1):
+        q1, w1 = _floordiv(c1 + o1, n1)
+        for o2 in range(-m2, m2 + 1):
+            q2, w2 = _floordiv(c2 + o2, n2)
+            for o3 in range(-m3, m3 + 1):
+                q3, w3 = _floordiv(c3 + o3, n3)
+                w = (w1 * n2 + w2) * n3 + w3
+                for t in range(start[w], start[w + 1]):
+                    j = order[t]
+                    if j < i:
+                        continue
+                    if j == i:
+                        # self images: keep one of each +-n pair, drop n = 0
+                        if q1 < 0 or (q1 == 0 and (q2 < 0 or (q2 == 0 and q3 <= 0))):
+                            continue
+                    f1 = s[j, 0] + q1 - s[i, 0]
+                    f2 = s[j, 1] + q2 - s[i, 1]
+                    f3 = s[j, 2] + q3 - s[i, 2]
+                    dx = f1 * Lx + f2 * shift
+                    dy = f2 * Ly
+                    dz = f3 * Lz
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if r2 < rc2:
+                        if write:
+                            p = base + k
+                            out_j[p] = j
+                            out_d[p, 0] = dx
+                            out_d[p, 1] = dy
+                            out_d[p, 2] = dz
+                            out_img[p, 0] = q1
+                            out_img[p, 1] = q2
+                            out_img[p, 2] = q3
+                        k += 1
+    return k
+
+
+@njit(cache=True, parallel=True)
+def pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
+    """Every pair image within rc, each unordered pair image once.
+
+    Returns (i, j, d, img): d[p] = x_j + H img[p] - x_i for the fractional
+    coordinates s (wrapped to [0,1)), with i < j, or i == j for a particle's
+    own periodic images (one of each +-img).
+    """
+    n = s.shape[0]
+    cell_of, start, order = _build_cells(s, n1, n2, n3)
+    rc2 = rc * rc
+    counts = np.zeros(n + 1, dtype=np.int64)
+    dummy_j = np.empty(0, dtype=np.int64)
+    dummy_d = np.empty((0, 3), dtype=np.float64)
+    dummy_img = np.empty((0, 3), dtype=np.int64)
+    for i in prange(n):
+        counts[i + 1] = _visit(
+            i,
+            s,
+            Lx,
+            Ly,
+            Lz,
+            shift,
+            rc2,
+            n1,
+            n2,
+            n3,
+            m1,
+            m2,
+            m3,
+            start,
+            order,
+            cell_of,
+            False,
+            0,
+            dummy_j,
+            dummy_d,
+            dummy_img,
+        )
+    for i in range(n):
+        counts[i + 1] += counts[i]
+    total = counts[n]
+    out_i = np.empty(total, dtype=np.int64)
+    out_j = np.empty(total, dtype=np.int64)
+    out_d = np.empty((total, 3), dtype=np.float64)
+    out_img = np.empty((total, 3), dtype=np.int64)
+    for i in prange(n):
+        for p in range(counts[i], counts[i + 1]):
+            out_i[p] = i
+        _visit(
+            i,
+            s,
+            Lx,
+            Ly,
+            Lz,
+            shift,
+            rc2,
+            n1,
+            n2,
+            n3,
+            m1,
+            m2,
+            m3,
+            start,
+            order,
+            cell_of,
+            True,
+            counts[i],
+            out_j,
+            out_d,
+            out_img,
+        )
+    return out_i, out_j, out_d, out_img
