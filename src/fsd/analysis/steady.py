@@ -1,0 +1,206 @@
+"""Steady state, block averages and honest standard errors of time series.
+
+Three pieces, each usable alone:
+
+- :func:`mser_truncation` — where the initial transient ends, by the MSER rule
+  (White 1997, *Simulation* 69, 323; "MSER-5" of White, Cobb & Spratt 2000):
+  cut the first ``d`` points so that the standard error of the mean of the
+  remainder, ``sum((x_i - mean_d)^2) / (n - d)^2``, is smallest.  The search is
+  limited to the first half of the series; a minimum at that limit means the
+  series has not settled and is reported as such.
+- :func:`block_average` — the mean and its standard error by the blocking
+  transformation (Flyvbjerg & Petersen 1989, *J. Chem. Phys.* 91, 461), with
+  the block size chosen automatically by the test of Jonsson (2018,
+  *Phys. Rev. E* 98, 043304).
+- :func:`integrated_autocorrelation_time` — a second, independent estimate
+  (Sokal's automatic window, c = 5; Sokal 1997, "Monte Carlo methods in
+  statistical mechanics"), so that the two can be compared.
+
+The effective number of independent samples is n_eff = var(x) / SE², i.e.
+n / (2 τ_int).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy import stats
+
+__all__ = [
+    "BlockAverage",
+    "SteadyState",
+    "mser_truncation",
+    "block_average",
+    "integrated_autocorrelation_time",
+    "steady_start",
+    "steady_mask",
+]
+
+
+@dataclass(frozen=True)
+class BlockAverage:
+    """Mean of a correlated series with its standard error.
+
+    ``n`` samples, ``n_eff`` effectively independent ones, ``block`` the block
+    length (in samples) at which the blocking estimate was read off, and
+    ``converged`` False when no block size passed the Jonsson test (the error
+    is then a lower bound from the largest usable block).
+    """
+
+    mean: float
+    stderr: float
+    n: int
+    n_eff: float
+    block: int
+    converged: bool
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Start of the steady window: index ``start`` of the series, time ``t0``."""
+
+    start: int
+    t0: float
+    settled: bool
+
+
+def mser_truncation(x, batch: int = 5) -> tuple[int, bool]:
+    """MSER-``batch`` truncation point of ``x`` (index of the first kept sample).
+
+    Returns ``(d, settled)``; ``settled`` is False when the optimum lies at
+    the search limit (half of the series), i.e. the transient has not ended.
+    """
+    x = np.asarray(x, dtype=np.float64).ravel()
+    x = x[np.isfinite(x)] if not np.all(np.isfinite(x)) else x
+    b = max(1, int(batch))
+    nb = x.size // b
+    if nb < 4:
+        return 0, False
+    # batch means from the end backwards keep the latest data in full batches
+    tail = x[x.size - nb * b :]
+    y = tail.reshape(nb, b).mean(axis=1)
+    # suffix sums: for each cut k, sum and sum of squares of y[k:]
+    s1 = np.cumsum(y[::-1])[::-1]
+    s2 = np.cumsum((y * y)[::-1])[::-1]
+    m = nb - np.arange(nb)
+    ss = s2 - s1 * s1 / m
+    kmax = nb // 2
+    crit = ss[: kmax + 1] / m[: kmax + 1] ** 2
+    scale = np.max(np.abs(y)) ** 2 + 1e-300
+    if np.all(crit <= 1e-28 * scale):  # constant series
+        return x.size - nb * b, True
+    k = int(np.argmin(crit))
+    settled = k < kmax
+    return x.size - nb * b + k * b, settled
+
+
+def _blocking_levels(x):
+    """Yield (n_k, sigma2_k, gamma_k) for successive blockings of x (length 2^d)."""
+    while x.size >= 2:
+        n = x.size
+        dx = x - x.mean()
+        s2 = float(np.dot(dx, dx)) / n
+        g = float(np.dot(dx[:-1], dx[1:])) / n
+        yield n, s2, g
+        x = 0.5 * (x[0::2] + x[1::2])
+
+
+def block_average(x, alpha: float = 0.01) -> BlockAverage:
+    """Mean and standard error of a stationary, correlated series.
+
+    The series is trimmed at the start to a power of two (the latest samples
+    are kept), blocked repeatedly, and the block level is the first one at which
+    Jonsson's statistic M_j = Σ_{k≥j} n_k [((n_k−1)/n_k²) σ_k² + γ_k]² / σ_k⁴
+    falls below the χ² quantile with (levels − j) degrees of freedom at
+    1 − ``alpha``, then one level further (conservative). The error of the mean is then σ_j / √n_j (eq. 2 there).
+    """
+    x = np.asarray(x, dtype=np.float64).ravel()
+    n_all = x.size
+    if n_all == 0:
+        return BlockAverage(np.nan, np.nan, 0, 0.0, 0, False)
+    mean = float(x.mean())
+    if n_all == 1:
+        return BlockAverage(mean, np.nan, 1, 1.0, 1, False)
+    var_all = float(x.var())
+    if var_all <= 1e-30 * max(mean * mean, 1e-300):
+        return BlockAverage(mean, 0.0, n_all, float(n_all), 1, True)
+    d = int(np.floor(np.log2(n_all)))
+    y = x[n_all - 2**d :]
+    levels = list(_blocking_levels(y))
+    nk = np.array([lv[0] for lv in levels], dtype=np.float64)
+    s2 = np.array([lv[1] for lv in levels])
+    g = np.array([lv[2] for lv in levels])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        terms = nk * (((nk - 1.0) / nk**2) * s2 + g) ** 2 / s2**2
+    terms = np.where(np.isfinite(terms), terms, 0.0)
+    m_stat = np.cumsum(terms[::-1])[::-1]
+    q = stats.chi2.ppf(1.0 - alpha, np.arange(len(levels), 0, -1))
+    # keep at least 4 blocks at the chosen level
+    usable = np.flatnonzero(nk >= 4)
+    ok = [j for j in usable if m_stat[j] < q[j]]
+    if ok:
+        # one level above the first accepted one: the test cannot see the
+        # residual block correlation ~τ/block, which on AR(1) series left the
+        # error ~15 % low at the first accepted level (tests/test_analysis_steady.py)
+        j, converged = int(ok[0]), True
+        if j + 1 <= usable[-1] and nk[j + 1] >= 16:
+            j += 1
+    else:
+        j, converged = int(usable[-1]) if usable.size else 0, False
+    # σ_j²/n_j is the variance of the mean of the 2^d trimmed samples; rescale
+    # to all n samples (same autocorrelation, more data)
+    var_mean = s2[j] / (nk[j] - 1.0) * (2.0**d / n_all)
+    se = float(np.sqrt(var_mean))
+    n_eff = var_all / var_mean if var_mean > 0 else float(n_all)
+    return BlockAverage(mean, se, n_all, float(min(n_eff, n_all)), int(2**j), converged)
+
+
+def integrated_autocorrelation_time(x, c: float = 5.0) -> float:
+    """τ_int = 1/2 + Σ_{t≥1} ρ(t), summed up to Sokal's window M ≥ c τ_int(M).
+
+    With this definition the variance of the mean is 2 τ_int var(x) / n.
+    """
+    x = np.asarray(x, dtype=np.float64).ravel()
+    n = x.size
+    dx = x - x.mean()
+    v = float(np.dot(dx, dx)) / n
+    if n < 4 or v == 0:
+        return 0.5
+    nfft = 1 << int(np.ceil(np.log2(2 * n)))
+    f = np.fft.rfft(dx, nfft)
+    acf = np.fft.irfft(f * np.conj(f), nfft)[:n] / n / v
+    tau = 0.5 + np.cumsum(acf[1:])  # tau[m-1] sums lags 1..m
+    m = np.arange(1, tau.size + 1)
+    hit = np.flatnonzero(m >= c * tau)
+    return float(tau[hit[0]] if hit.size else tau[-1])
+
+
+def steady_start(times, *series, batch: int = 5) -> SteadyState:
+    """Common start of the steady window of one or more series on ``times``.
+
+    Each series gets its own MSER-``batch`` truncation; the latest one is used
+    for all, and the run counts as settled only if every series settled.
+    """
+    times = np.asarray(times, dtype=np.float64).ravel()
+    if not series:
+        raise ValueError("steady_start: give at least one series")
+    start, settled = 0, True
+    for s in series:
+        s = np.asarray(s, dtype=np.float64)
+        if s.shape[0] != times.size:
+            raise ValueError("steady_start: every series must have one value per time")
+        s = s.reshape(times.size, -1)
+        for col in s.T:
+            d, ok = mser_truncation(col, batch=batch)
+            start = max(start, d)
+            settled = settled and ok
+    return SteadyState(start=int(start), t0=float(times[start]), settled=bool(settled))
+
+
+def steady_mask(times, t0: float) -> np.ndarray:
+    """Boolean mask of the samples at or after ``t0``."""
+    return np.asarray(times, dtype=np.float64) >= t0
