@@ -141,7 +141,10 @@ class Box:
             k = int(np.argmax(nc))
             nc[k] = max(1, nc[k] // 2)
         m = np.ceil(cutoff * nc / w).astype(np.int64)
-        i, j, d, img = _cells.pair_images(
+        kernel = (
+            _cells.pair_images_parallel if n >= _cells.PARALLEL_THRESHOLD else _cells.pair_images
+        )
+        i, j, d, img = kernel(
             s,
             *self._args(),
             cutoff,

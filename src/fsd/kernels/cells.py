@@ -194,8 +194,7 @@ def _visit(
     return k
 
 
-@njit(cache=True, parallel=True)
-def pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
+def _pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
     """Every pair image within rc, each unordered pair image once.
 
     Returns (i, j, d, img): d[p] = x_j + H img[p] - x_i for the fractional
@@ -267,3 +266,10 @@ def pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
             out_img,
         )
     return out_i, out_j, out_d, out_img
+
+
+#: serial and threaded builds of the same kernel; threads pay off only for
+#: large N (thread start-up costs more than a small search)
+pair_images = njit(cache=True)(_pair_images)
+pair_images_parallel = njit(cache=True, parallel=True)(_pair_images)
+PARALLEL_THRESHOLD = 4096

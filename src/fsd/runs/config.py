@@ -1,0 +1,257 @@
+"""The validated run configuration.
+
+One YAML file per run (``architecture.md``).  Unknown keys, non-numeric
+values and values out of range are rejected with one message that names the
+field, the value and the allowed range, before any work starts.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+#: Hydrodynamic model levels, lightest first.
+MODELS = ("none", "farfield", "fsd")
+INTEGRATORS = ("euler", "heun", "adaptive")
+
+
+class ConfigError(ValueError):
+    """A run configuration that cannot be used, with a message for people."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+class Squirmer(_Strict):
+    """Squirming modes (paper eq:Es) and rotational noise (eq:dr)."""
+
+    B1: float = Field(0.0, description="swimming mode; U_s = (2/3) B1 p", allow_inf_nan=False)
+    B2: float = Field(0.0, description="stresslet mode; B2 > 0 pullers", allow_inf_nan=False)
+    C1: float = Field(0.0, description="azimuthal mode; Omega_s = C1 p", allow_inf_nan=False)
+    tau_r: float | None = Field(
+        None, gt=0, description="reorientation time 1/(2 d_r); null: no noise"
+    )
+    d_r: float | None = Field(
+        None, ge=0, description="rotational diffusivity; alternative to tau_r"
+    )
+
+    @model_validator(mode="after")
+    def _one_noise_parameter(self):
+        if self.tau_r is not None and self.d_r is not None:
+            raise ValueError("give tau_r or d_r, not both")
+        return self
+
+    @property
+    def rotational_diffusivity(self) -> float:
+        if self.tau_r is not None:
+            return 1.0 / (2.0 * self.tau_r)
+        return 0.0 if self.d_r is None else self.d_r
+
+    @property
+    def reorientation_time(self) -> float:
+        d = self.rotational_diffusivity
+        return math.inf if d == 0 else 1.0 / (2.0 * d)
+
+
+class Repulsion(_Strict):
+    """Pair repulsion F0 exp(-kappa h) along the line of centres."""
+
+    F0: float = Field(10.0, ge=0, allow_inf_nan=False, description="maximal force (tau_e = 1/F0)")
+    kappa: float = Field(100.0, gt=0, allow_inf_nan=False, description="inverse range 1/a")
+    cutoff: float | None = Field(
+        None, gt=0, allow_inf_nan=False, description="gap beyond which the force is off (10/kappa)"
+    )
+
+    @property
+    def gap_cutoff(self) -> float:
+        return 10.0 / self.kappa if self.cutoff is None else self.cutoff
+
+
+class Output(_Strict):
+    frame_every: int = Field(100, ge=1, description="steps between frames")
+    series_every: int = Field(1, ge=1, description="steps between time-series samples")
+    checkpoint_every: int = Field(1000, ge=1, description="steps between checkpoints")
+
+
+class Initial(_Strict):
+    """Initial configuration: a random packing (``fsd.runs.packing``)."""
+
+    min_gap: float = Field(0.02, ge=0, le=1.0, allow_inf_nan=False, description="surface gap")
+
+
+class RunConfig(_Strict):
+    """Everything one simulation needs.  Units: a = 1, 6 pi eta a = 1."""
+
+    N: int = Field(64, ge=2, le=1_000_000, description="number of particles")
+    phi: float = Field(0.2, gt=0, le=0.55, allow_inf_nan=False, description="volume fraction")
+    squirmer: Squirmer = Squirmer()
+    shear_rate: float = Field(0.0, ge=0, le=1e3, allow_inf_nan=False, description="gamma-dot")
+    repulsion: Repulsion = Repulsion()
+    model: Literal["none", "farfield", "fsd"] = "fsd"
+    tolerance: float = Field(1e-3, gt=0, lt=1, description="Ewald and GMRES relative tolerance")
+    integrator: Literal["euler", "heun", "adaptive"] = "euler"
+    dt: float = Field(1e-3, gt=0, allow_inf_nan=False, description="time step")
+    t_end: float = Field(10.0, gt=0, allow_inf_nan=False, description="end time")
+    output: Output = Output()
+    initial: Initial = Initial()
+    max_overlap: float = Field(
+        0.1, gt=0, allow_inf_nan=False, description="stop when a gap falls below -max_overlap"
+    )
+    seed: int = Field(1, ge=0, description="random seed (packing, orientations, noise)")
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if self.dt > self.t_end:
+            raise ValueError(f"dt = {self.dt} exceeds t_end = {self.t_end}")
+        return self
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.t_end / self.dt))
+
+    def flat(self) -> dict[str, Any]:
+        """Flat scalar parameters, for netCDF attributes and tables."""
+        s = self.squirmer
+        return {
+            "N": self.N,
+            "phi": self.phi,
+            "B1": s.B1,
+            "B2": s.B2,
+            "C1": s.C1,
+            "tau_r": s.reorientation_time,
+            "d_r": s.rotational_diffusivity,
+            "shear_rate": self.shear_rate,
+            "F0": self.repulsion.F0,
+            "kappa": self.repulsion.kappa,
+            "repulsion_cutoff": self.repulsion.gap_cutoff,
+            "model": self.model,
+            "tolerance": self.tolerance,
+            "integrator": self.integrator,
+            "dt": self.dt,
+            "t_end": self.t_end,
+            "n_steps": self.n_steps,
+            "frame_every": self.output.frame_every,
+            "series_every": self.output.series_every,
+            "checkpoint_every": self.output.checkpoint_every,
+            "initial_min_gap": self.initial.min_gap,
+            "max_overlap": self.max_overlap,
+            "seed": self.seed,
+        }
+
+
+# -- loading ---------------------------------------------------------------
+
+
+class _Loader(yaml.SafeLoader):
+    """safe_load, but '1e-3' is a number (YAML 1.1 wants '1.0e-3')."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+][0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
+def _describe(model: type[BaseModel], loc: tuple) -> str:
+    """The allowed range of the field at loc, from its constraints."""
+    cls = model
+    info = None
+    for part in loc:
+        if not isinstance(part, str) or cls is None or part not in cls.model_fields:
+            return ""
+        info = cls.model_fields[part]
+        ann = info.annotation
+        cls = ann if isinstance(ann, type) and issubclass(ann, BaseModel) else None
+    if info is None:
+        return ""
+    lo = hi = None
+    lo_open = hi_open = False
+    for m in info.metadata:
+        if getattr(m, "gt", None) is not None:
+            lo, lo_open = m.gt, True
+        if getattr(m, "ge", None) is not None:
+            lo = m.ge
+        if getattr(m, "lt", None) is not None:
+            hi, hi_open = m.lt, True
+        if getattr(m, "le", None) is not None:
+            hi = m.le
+    parts = []
+    if lo is not None or hi is not None:
+        left = "(" if lo_open or lo is None else "["
+        right = ")" if hi_open or hi is None else "]"
+        parts.append(
+            f"allowed range {left}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{right}"
+        )
+    if info.description:
+        parts.append(info.description)
+    return "; ".join(parts)
+
+
+def _format(err: ValidationError, source: str) -> str:
+    lines = []
+    for e in err.errors():
+        loc = tuple(e["loc"])
+        field = ".".join(str(p) for p in loc) or "(top level)"
+        value = e.get("input")
+        if e["type"] == "extra_forbidden":
+            msg = f"unknown key '{field}'"
+            parent = RunConfig
+            for part in loc[:-1]:
+                parent = parent.model_fields[part].annotation
+            msg += f" (known keys here: {', '.join(parent.model_fields)})"
+        else:
+            hint = _describe(RunConfig, loc)
+            msg = f"field '{field}' = {value!r}: {e['msg'].lower()}"
+            if hint:
+                msg += f" ({hint})"
+        lines.append(msg)
+    head = f"invalid run configuration{f' in {source}' if source else ''}:"
+    return head + "\n  " + "\n  ".join(lines)
+
+
+def validate(data: Any, source: str = "") -> RunConfig:
+    """A RunConfig from a mapping, or ConfigError with a readable message."""
+    if isinstance(data, RunConfig):
+        return data
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"invalid run configuration{f' in {source}' if source else ''}: "
+            f"expected a mapping of keys to values, got {type(data).__name__}"
+        )
+    try:
+        return RunConfig.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(_format(err, source)) from None
+
+
+def load_config(path) -> RunConfig:
+    """Read and validate a YAML run configuration."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise ConfigError(f"cannot read run configuration {path}: {err.strerror}") from None
+    try:
+        data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
+    except yaml.YAMLError as err:
+        raise ConfigError(f"run configuration {path} is not valid YAML: {err}") from None
+    return validate({} if data is None else data, str(path))
+
+
+def dump_config(cfg: RunConfig) -> str:
+    """YAML text that load_config reads back to the same configuration."""
+    return yaml.safe_dump(cfg.model_dump(), sort_keys=False)

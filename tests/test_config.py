@@ -1,0 +1,88 @@
+"""Run configuration: defaults, YAML loading, one clear error per bad input."""
+
+import pytest
+
+from fsd.runs.config import ConfigError, RunConfig, dump_config, load_config, validate
+
+
+def write(tmp_path, text):
+    p = tmp_path / "run.yaml"
+    p.write_text(text)
+    return p
+
+
+def test_defaults_follow_the_paper():
+    c = RunConfig()
+    assert c.repulsion.F0 == 10.0 and c.repulsion.kappa == 100.0
+    assert c.repulsion.gap_cutoff == pytest.approx(0.1)  # 10/kappa
+    assert c.dt == 1e-3 and c.integrator == "euler"
+
+
+def test_yaml_round_trip_and_exponent_floats(tmp_path):
+    p = write(
+        tmp_path,
+        "N: 64\nphi: 0.2\nsquirmer: {B1: 0.0, B2: 0.2, C1: 0.0, tau_r: null}\n"
+        "shear_rate: 0.1\nrepulsion: {F0: 10.0, kappa: 100.0}\nmodel: none\n"
+        "tolerance: 1.0e-3\nintegrator: euler\ndt: 1e-3\nt_end: 10.0\n"
+        "output: {frame_every: 100, series_every: 1}\nseed: 1\n",
+    )
+    c = load_config(p)
+    assert c.dt == 1e-3 and c.squirmer.B2 == 0.2 and c.model == "none"
+    p2 = write(tmp_path, dump_config(c))
+    assert load_config(p2) == c
+
+
+def test_tau_r_and_d_r():
+    c = validate({"squirmer": {"tau_r": 2.0}})
+    assert c.squirmer.rotational_diffusivity == pytest.approx(0.25)
+    c = validate({"squirmer": {"d_r": 0.25}})
+    assert c.squirmer.reorientation_time == pytest.approx(2.0)
+    with pytest.raises(ConfigError, match="tau_r or d_r"):
+        validate({"squirmer": {"tau_r": 2.0, "d_r": 0.25}})
+
+
+@pytest.mark.parametrize(
+    "data, field, value, hint",
+    [
+        ({"phi": 0.7}, "phi", "0.7", "(0, 0.55]"),
+        ({"phi": 0.0}, "phi", "0.0", "(0, 0.55]"),
+        ({"phi": -0.1}, "phi", "-0.1", "(0, 0.55]"),
+        ({"N": 1}, "N", "1", "[2, "),
+        ({"dt": 0.0}, "dt", "0.0", "(0, inf)"),
+        ({"dt": -1e-3}, "dt", "-0.001", "(0, inf)"),
+        ({"phi": "lots"}, "phi", "'lots'", "valid number"),
+        ({"shear_rate": "0.1"}, "shear_rate", "'0.1'", "valid number"),
+        ({"squirmer": {"B2": "x"}}, "squirmer.B2", "'x'", "valid number"),
+        ({"N": 64.5}, "N", "64.5", "valid integer"),
+    ],
+)
+def test_bad_values_name_field_value_and_range(data, field, value, hint):
+    with pytest.raises(ConfigError) as exc:
+        validate(data)
+    msg = str(exc.value)
+    assert f"'{field}'" in msg and value in msg and hint in msg
+    assert msg.count("\n") == 1  # one error, one line
+
+
+@pytest.mark.parametrize(
+    "data, key", [({"phy": 0.1}, "phy"), ({"squirmer": {"B3": 1.0}}, "squirmer.B3")]
+)
+def test_unknown_keys(data, key):
+    with pytest.raises(ConfigError, match=f"unknown key '{key}'"):
+        validate(data)
+
+
+def test_bad_choice_and_bad_yaml(tmp_path):
+    with pytest.raises(ConfigError, match="'model'"):
+        validate({"model": "stokes"})
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_config(write(tmp_path, "N: [1, 2\n"))
+    with pytest.raises(ConfigError, match="mapping"):
+        load_config(write(tmp_path, "- 1\n- 2\n"))
+    with pytest.raises(ConfigError, match="cannot read"):
+        load_config(tmp_path / "missing.yaml")
+
+
+def test_dt_beyond_t_end():
+    with pytest.raises(ConfigError, match="exceeds t_end"):
+        validate({"dt": 1.0, "t_end": 0.5})
