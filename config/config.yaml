@@ -1,0 +1,3 @@
+# Default workflow configuration: small runs that finish on one small machine.
+runs_dir: config/runs
+threads: 1
