@@ -1,0 +1,280 @@
+"""Pair resistance tensors of two equal spheres from their scalar functions.
+
+Tensor forms and scales of ``physics.md`` §6 (Kim & Karrila §11.3; Jeffrey &
+Onishi, J. Fluid Mech. 139, 261, 1984), units a = 1, 6πηa = 1: scales
+A 1, B 2/3, C 4/3, G 2/3, H 4/3, M 10/9.  Convention:
+(−F^H_α, −L^H_α, −S^H_α) = Σ_β R^{αβ} (U_β − U∞, Ω_β − Ω∞, −E∞), packed
+[F/U (3), L/Ω (3), S/E (5, ``fsd.tensors.BASIS``)].  The lower-left blocks
+(B, G, H) of R^{αβ} use d pointing from α to the other sphere; the upper-right
+blocks are transposes of the (β, α) lower-left blocks, which makes R symmetric.
+
+Scalar order everywhere: XA YA YB XC YC XG YG YH XM YM ZM (index 0..10).
+"""
+
+import numpy as np
+from numba import njit
+
+from ..tensors import BASIS as _BASIS
+
+#: Scalar names in kernel order.
+NAMES = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
+#: Dimensional scale of each scalar (units a = 1, 6πηa = 1).
+SCALES = np.array([1.0, 1.0, 2 / 3, 4 / 3, 4 / 3, 2 / 3, 2 / 3, 4 / 3, 10 / 9, 10 / 9, 10 / 9])
+
+BASIS = np.ascontiguousarray(_BASIS, dtype=np.float64)
+EPS = np.zeros((3, 3, 3))
+EPS[0, 1, 2] = EPS[1, 2, 0] = EPS[2, 0, 1] = 1.0
+EPS[0, 2, 1] = EPS[2, 1, 0] = EPS[1, 0, 2] = -1.0
+
+
+@njit(cache=True)
+def half_block(d, sc, B, eps, out):
+    """Fill out (11, 11) with A, C, M and the lower-left B, G, H of one block.
+
+    ``d`` is the unit vector from the row sphere to the other sphere, ``sc``
+    the 11 dimensionless scalars (11- or 12-functions).  The upper-right
+    entries are left zero.
+    """
+    XA = sc[0]
+    YA = sc[1]
+    YB = sc[2] * (2.0 / 3.0)
+    XC = sc[3] * (4.0 / 3.0)
+    YC = sc[4] * (4.0 / 3.0)
+    XG = sc[5] * (2.0 / 3.0)
+    YG = sc[6] * (2.0 / 3.0)
+    YH = sc[7] * (4.0 / 3.0)
+    XM = sc[8] * (10.0 / 9.0)
+    YM = sc[9] * (10.0 / 9.0)
+    ZM = sc[10] * (10.0 / 9.0)
+    for a in range(11):
+        for b in range(11):
+            out[a, b] = 0.0
+    G = np.empty((3, 3, 3))
+    H = np.empty((3, 3, 3))
+    for i in range(3):
+        for j in range(3):
+            dij = 1.0 if i == j else 0.0
+            pdd = d[i] * d[j]
+            out[i, j] = XA * pdd + YA * (dij - pdd)
+            out[3 + i, 3 + j] = XC * pdd + YC * (dij - pdd)
+            b = 0.0
+            for k in range(3):
+                b += eps[i, j, k] * d[k]
+            out[3 + i, j] = YB * b
+            for k in range(3):
+                dik = 1.0 if i == k else 0.0
+                djk = 1.0 if j == k else 0.0
+                G[i, j, k] = XG * (pdd - dij / 3.0) * d[k] + YG * (
+                    d[i] * djk + d[j] * dik - 2.0 * pdd * d[k]
+                )
+                h = 0.0
+                for l in range(3):
+                    h += eps[i, k, l] * d[l] * d[j] + eps[j, k, l] * d[l] * d[i]
+                H[i, j, k] = YH * h
+    for p in range(5):
+        for k in range(3):
+            g = 0.0
+            h = 0.0
+            for i in range(3):
+                for j in range(3):
+                    g += B[p, i, j] * G[i, j, k]
+                    h += B[p, i, j] * H[i, j, k]
+            out[6 + p, k] = g
+            out[6 + p, 3 + k] = h
+    # M contracted with the packing basis on both sides
+    for p in range(5):
+        for q in range(p, 5):
+            acc = 0.0
+            for i in range(3):
+                for j in range(3):
+                    bij = B[p, i, j]
+                    if bij == 0.0:
+                        continue
+                    dij = 1.0 if i == j else 0.0
+                    for k in range(3):
+                        dik = 1.0 if i == k else 0.0
+                        djk = 1.0 if j == k else 0.0
+                        for l in range(3):
+                            bkl = B[q, k, l]
+                            if bkl == 0.0:
+                                continue
+                            dil = 1.0 if i == l else 0.0
+                            djl = 1.0 if j == l else 0.0
+                            dkl = 1.0 if k == l else 0.0
+                            m = 1.5 * XM * (d[i] * d[j] - dij / 3.0) * (d[k] * d[l] - dkl / 3.0)
+                            m += (
+                                0.5
+                                * YM
+                                * (
+                                    d[i] * djl * d[k]
+                                    + d[j] * dil * d[k]
+                                    + d[i] * djk * d[l]
+                                    + d[j] * dik * d[l]
+                                    - 4.0 * d[i] * d[j] * d[k] * d[l]
+                                )
+                            )
+                            m += (
+                                0.5
+                                * ZM
+                                * (
+                                    dik * djl
+                                    + djk * dil
+                                    - dij * dkl
+                                    + d[i] * d[j] * dkl
+                                    + dij * d[k] * d[l]
+                                    + d[i] * d[j] * d[k] * d[l]
+                                    - d[i] * djl * d[k]
+                                    - d[j] * dil * d[k]
+                                    - d[i] * djk * d[l]
+                                    - d[j] * dik * d[l]
+                                )
+                            )
+                            acc += bij * m * bkl
+            out[6 + p, 6 + q] = acc
+            out[6 + q, 6 + p] = acc
+
+
+@njit(cache=True)
+def complete_block(own, other, out):
+    """R^{αβ} (11, 11) from the half blocks of (α, β) (``own``) and (β, α) (``other``).
+
+    Upper-right entries are the transposed lower-left entries of (β, α), §6.
+    """
+    for a in range(11):
+        for b in range(11):
+            out[a, b] = own[a, b]
+    for a in range(3):
+        for b in range(3):
+            out[a, 3 + b] = other[3 + b, a]
+        for q in range(5):
+            out[a, 6 + q] = other[6 + q, a]
+    for a in range(3):
+        for q in range(5):
+            out[3 + a, 6 + q] = other[6 + q, 3 + a]
+
+
+@njit(cache=True)
+def pair_resistance_kernel(d, sc11, sc12, B, eps, out):
+    """Fill out (22, 22) with the pair resistance for scalars sc11, sc12.
+
+    ``d`` is the unit vector from sphere 1 to sphere 2.  Blocks (1,1), (1,2)
+    use d; blocks (2,1), (2,2) use −d.
+    """
+    md = np.empty(3)
+    for k in range(3):
+        md[k] = -d[k]
+    h11 = np.empty((11, 11))
+    h12 = np.empty((11, 11))
+    h21 = np.empty((11, 11))
+    h22 = np.empty((11, 11))
+    half_block(d, sc11, B, eps, h11)
+    half_block(d, sc12, B, eps, h12)
+    half_block(md, sc12, B, eps, h21)
+    half_block(md, sc11, B, eps, h22)
+    blk = np.empty((11, 11))
+    complete_block(h11, h11, blk)
+    out[:11, :11] = blk
+    complete_block(h12, h21, blk)
+    out[:11, 11:] = blk
+    complete_block(h21, h12, blk)
+    out[11:, :11] = blk
+    complete_block(h22, h22, blk)
+    out[11:, 11:] = blk
+
+
+def pair_resistance(d_unit, sc11, sc12) -> np.ndarray:
+    """(22, 22) pair resistance of ``physics.md`` §6 from dimensionless scalars.
+
+    ``sc11``, ``sc12``: 11 values each in the order of ``NAMES``.
+    """
+    d = np.asarray(d_unit, dtype=np.float64).reshape(3)
+    d = np.ascontiguousarray(d / np.linalg.norm(d))
+    out = np.empty((22, 22))
+    pair_resistance_kernel(
+        d,
+        np.ascontiguousarray(sc11, dtype=np.float64),
+        np.ascontiguousarray(sc12, dtype=np.float64),
+        BASIS,
+        EPS,
+        out,
+    )
+    return out
+
+
+def tensor_form_basis(d_unit) -> np.ndarray:
+    """(484, 22): column q is the flattened pair resistance with scalar q = 1, others 0."""
+    cols = []
+    for k in range(22):
+        e = np.zeros(22)
+        e[k] = 1.0
+        cols.append(pair_resistance(d_unit, e[:11], e[11:]).ravel())
+    return np.array(cols).T
+
+
+def scalars_from_pair_resistance(d_unit, R, basis=None):
+    """Least-squares projection of a (22, 22) R onto the tensor forms.
+
+    Returns (sc11, sc12, residual) with ``residual`` the largest entry of R
+    not explained by the forms (zero if R has the two-sphere symmetry).
+    ``basis`` may pass a precomputed ``tensor_form_basis(d_unit)``.
+    """
+    A = tensor_form_basis(d_unit) if basis is None else basis
+    r = np.asarray(R, dtype=np.float64).ravel()
+    x, *_ = np.linalg.lstsq(A, r, rcond=None)
+    res = float(np.abs(A @ x - r).max())
+    return x[:11], x[11:], res
+
+
+@njit(cache=True)
+def eval_scalars(xi, t_knots, coef, sing, below, below_sing, out):
+    """Evaluate the 22 interpolated scalars at gap ``xi`` = s − 2 > 0 into out (22,).
+
+    Inside the knots (``fsd.operators.resistance``): a piecewise cubic in
+    t = ln ξ of g = f − c1/ξ − c2 ln(1/ξ) − c3 ξ ln(1/ξ); ``coef`` (4, n−1, 22)
+    holds the cubic coefficients on [t_k, t_k+1] (highest power first) and
+    ``sing`` (22, 3) the subtracted c1, c2, c3.  Below the first knot:
+    f = below + b1/ξ + b2 ln(1/ξ) + b3 ξ ln(1/ξ) with ``below_sing`` (22, 3) = b.
+    Above the last knot g is held at its last value.
+    """
+    t = np.log(xi)
+    L = -t
+    n = t_knots.shape[0]
+    if t < t_knots[0]:
+        for q in range(22):
+            out[q] = below[q] + below_sing[q, 0] / xi + below_sing[q, 1] * L
+            out[q] += below_sing[q, 2] * xi * L
+        return
+    if t >= t_knots[n - 1]:
+        k = n - 2
+        dt = t_knots[n - 1] - t_knots[n - 2]
+    else:
+        lo = 0
+        hi = n - 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if t_knots[mid] <= t:
+                lo = mid
+            else:
+                hi = mid
+        k = lo
+        dt = t - t_knots[k]
+    for q in range(22):
+        g = ((coef[0, k, q] * dt + coef[1, k, q]) * dt + coef[2, k, q]) * dt + coef[3, k, q]
+        out[q] = g + sing[q, 0] / xi + sing[q, 1] * L + sing[q, 2] * xi * L
+
+
+@njit(cache=True)
+def lubrication_scalars(s, h_min, r_lub, t_knots, coef, sing, below, below_sing, out):
+    """Lubrication-only scalars at centre distance s into out (22,).
+
+    Zero for s ≥ r_lub; evaluated at the gap max(s − 2, h_min) otherwise.
+    Order: the 11 "11" functions, then the 11 "12" functions.
+    """
+    if s >= r_lub:
+        for q in range(22):
+            out[q] = 0.0
+        return
+    xi = s - 2.0
+    if xi < h_min:
+        xi = h_min
+    eval_scalars(xi, t_knots, coef, sing, below, below_sing, out)
