@@ -1,0 +1,71 @@
+"""Incomplete-Cholesky preconditioner with a fill-reducing ordering.
+
+``IncompleteCholesky(A)`` orders the symmetric positive (semi)definite sparse
+matrix A by reverse Cuthill–McKee, factors it by IC(0), and, when a pivot is
+not positive, retries on A + α diag(A) with α raised tenfold each time
+(physics.md §4; Fiore & Swan, JFM 2019).  ``solve(b)`` applies (L Lᵀ)⁻¹.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+from ..kernels.ichol import ic0, solve_llt
+
+
+class FactorizationError(RuntimeError):
+    pass
+
+
+class IncompleteCholesky:
+    def __init__(self, A, *, shift: float = 0.0, first_shift: float = 1e-3, max_tries: int = 12):
+        A = sp.csr_matrix(A, dtype=np.float64)
+        n = A.shape[0]
+        if A.shape != (n, n):
+            raise ValueError(f"IncompleteCholesky: matrix must be square, got {A.shape}")
+        self.n = n
+        self.perm = reverse_cuthill_mckee(A, symmetric_mode=True).astype(np.int64)
+        Ap = A[self.perm][:, self.perm]
+        low = sp.tril(Ap, format="csr")
+        low.sort_indices()
+        diag = Ap.diagonal()
+        if np.any(diag <= 0):
+            raise FactorizationError("IncompleteCholesky: the diagonal must be positive")
+        # every row must end with its diagonal entry: it does after sort_indices,
+        # since the lower triangle's largest column in row i is i itself
+        self._indptr = low.indptr.astype(np.int64)
+        self._indices = low.indices.astype(np.int64)
+        base = low.data.copy()
+        diag_pos = self._indptr[1:] - 1
+        if not np.array_equal(self._indices[diag_pos], np.arange(n)):
+            raise FactorizationError("IncompleteCholesky: a diagonal entry is missing")
+        alpha = float(shift)
+        self.tries = 0
+        for _ in range(max_tries):
+            data = base.copy()
+            data[diag_pos] += alpha * diag
+            val, ok, _row = ic0(self._indptr, self._indices, data)
+            self.tries += 1
+            if ok:
+                self._val = val
+                self.shift = alpha
+                break
+            alpha = first_shift if alpha == 0.0 else 10.0 * alpha
+        else:
+            raise FactorizationError(
+                f"IncompleteCholesky: no positive factor after {max_tries} shifts (last {alpha:g})"
+            )
+        self._inv = np.empty_like(self.perm)
+        self._inv[self.perm] = np.arange(n)
+
+    @property
+    def L(self) -> sp.csr_matrix:
+        """The factor in the permuted ordering."""
+        return sp.csr_matrix((self._val, self._indices, self._indptr), shape=(self.n, self.n))
+
+    def solve(self, b) -> np.ndarray:
+        b = np.asarray(b, dtype=np.float64)
+        y = solve_llt(self._indptr, self._indices, self._val, np.ascontiguousarray(b[self.perm]))
+        return y[self._inv]
