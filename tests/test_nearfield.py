@@ -1,0 +1,212 @@
+"""Sparse lubrication operator (fsd.operators.nearfield).
+
+References: a brute-force sum over explicit lattice images (independent of
+Box.pairs); the two-sphere tensor forms (physics.md §6); the exact table and
+the near-contact form of X11A − X12A (Jeffrey & Onishi 1984, README of the data
+set) for the squeeze flow of sign anchor 3; the RPY pair mobility for R2B∞.
+"""
+
+import numpy as np
+import pytest
+
+import fsd
+from fsd.kernels.lubrication import pair_resistance
+from fsd.kernels.rpy import rpy_pair_mobility
+from fsd.operators import resistance as R
+from fsd.operators.nearfield import NearField
+
+D = np.diag(np.r_[np.ones(6), -np.ones(5), np.ones(6), -np.ones(5)])
+
+
+def _lub_block(dv, h_min=R.H_MIN, r_lub=R.R_LUB):
+    s = float(np.linalg.norm(dv))
+    sc = R.resistance_scalars(np.array([s]), h_min=h_min, r_lub=r_lub)["lubrication"]
+    a = np.array([sc[k][0] for k in R.NAMES])
+    return pair_resistance(dv / s, a[:11], a[11:])
+
+
+def _brute_force(x, box, r_lub=R.R_LUB, reach=3, r_max=None):
+    """Dense 11N×11N sum over ordered (i, j, image) within r_lub, explicit images."""
+    n = x.shape[0]
+    H = box.lattice
+    out = np.zeros((11 * n, 11 * n))
+    rng = range(-reach, reach + 1)
+    imgs = np.array([[a, b, c] for a in rng for b in rng for c in rng], dtype=float) @ H.T
+    count = 0
+    self_images = 0
+    for i in range(n):
+        for j in range(n):
+            for shift in imgs:
+                dv = x[j] + shift - x[i]
+                r = np.linalg.norm(dv)
+                if r < 1e-12 or r >= r_lub or (r_max is not None and r >= r_max):
+                    continue
+                count += 1
+                self_images += i == j
+                blk = _lub_block(dv)
+                out[11 * i : 11 * i + 11, 11 * i : 11 * i + 11] += blk[:11, :11]
+                out[11 * i : 11 * i + 11, 11 * j : 11 * j + 11] += blk[:11, 11:]
+    return out, count, self_images
+
+
+def _spread(n, box, seed, min_r=2.0005):
+    """Random non-overlapping positions by rejection (small n only)."""
+    rng = np.random.default_rng(seed)
+    x = []
+    while len(x) < n:
+        y = rng.random(3) @ box.lattice.T
+        ok = all(np.linalg.norm(box.minimum_image(y - z)) > min_r for z in x)
+        # a particle must not overlap its own images either
+        ok = ok and box.widths.min() > min_r
+        if ok:
+            x.append(y)
+    return np.array(x)
+
+
+@pytest.mark.parametrize(
+    "L, tilt, n",
+    [
+        ((3.3, 3.6, 3.1), -0.4, 1),
+        ((3.5, 3.9, 4.2), 0.5, 2),
+        ((4.4, 4.4, 4.4), 0.5, 2),
+        ((5.0, 6.0, 4.6), 0.23, 4),
+    ],
+)
+def test_every_pair_and_image_found_in_small_boxes(L, tilt, n):
+    box = fsd.Box(L, tilt)
+    x = _spread(n, box, seed=n)
+    nf = NearField(x, box)
+    ref, count, self_images = _brute_force(x, box)
+    assert count == 2 * len(nf.pairs)  # every unordered pair image, seen from both sides
+    assert self_images == 2 * np.sum(nf.pairs.i == nf.pairs.j)
+    if min(L[0], L[2]) < R.R_LUB:  # a1 or a3 is a lattice vector shorter than the cutoff
+        assert self_images > 0
+    assert np.allclose(nf.dense(), ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+
+
+def test_isolated_pair_block_placement():
+    box = fsd.Box((30.0, 30.0, 30.0))
+    d = np.array([0.48, 0.6, -0.64])
+    x = np.array([[10.0, 11.0, 12.0], [10.0, 11.0, 12.0] + 2.37 * d])
+    nf = NearField(x, box)
+    assert np.allclose(nf.dense(), _lub_block(2.37 * d), atol=1e-15)
+
+
+def test_symmetry_of_assembled_operator():
+    box = fsd.Box((9.0, 9.0, 9.0), 0.31)
+    x = _spread(24, box, seed=7)
+    nf = NearField(x, box)
+    FU, FE, SU, SE = (m.toarray() for m in (nf.R_FU, nf.R_FE, nf.R_SU, nf.R_SE))
+    scale = np.abs(FU).max()
+    assert np.abs(FU - FU.T).max() < 1e-13 * scale
+    assert np.abs(SE - SE.T).max() < 1e-13 * scale
+    assert np.abs(SU - FE.T).max() < 1e-13 * scale  # R_FE = R_SUᵀ (orthonormal packing)
+    assert np.abs(FE).max() > 1e-3  # the coupling is really there
+
+
+def test_newton_third_law():
+    """Pair lubrication forces are equal and opposite for motions that do not
+    distinguish the spheres (U, −U; equal Ω; equal E) (physics.md §9 anchor 5)."""
+    rng = np.random.default_rng(3)
+    for s in (2.0004, 2.05, 2.6, 3.9):
+        d = rng.normal(size=3)
+        d /= np.linalg.norm(d)
+        blk = _lub_block(s * d)
+        U, W, E = rng.normal(size=3), rng.normal(size=3), rng.normal(size=5)
+        V = np.r_[U, W, E, -U, W, E]
+        F = blk @ V
+        assert np.allclose(F[:3], -F[11:14], atol=1e-12 * np.abs(F).max())
+    # assembled: a uniform imposed strain produces no net lubrication force
+    box = fsd.Box((9.0, 9.0, 9.0), -0.2)
+    x = _spread(24, box, seed=11)
+    nf = NearField(x, box)
+    E = np.tile(rng.normal(size=5), 24)
+    F, _ = nf.apply(np.zeros(6 * 24), E)
+    assert np.abs(F[:, :3].sum(axis=0)).max() < 1e-12 * np.abs(F).max()
+    assert np.abs(F).max() > 1e-3
+
+
+def _approach_rate(s, h_min=R.H_MIN):
+    """Two spheres pushed together by unit forces along d: (U1 − U2)·d, with R = R2B∞ + R_lub."""
+    box = fsd.Box((40.0, 40.0, 40.0))
+    d = np.array([0.0, 0.6, 0.8])
+    x = np.array([[5.0, 5.0, 5.0], [5.0, 5.0, 5.0] + s * d])
+    nf = NearField(x, box, h_min=h_min)
+    Rinf = D @ np.linalg.inv(rpy_pair_mobility(d, s)) @ D
+    Rtot = Rinf + nf.dense()
+    idx = np.r_[0:6, 11:17]
+    F = np.r_[d, 0, 0, 0, -d, 0, 0, 0]  # F^ext = −F^H, force on 1 towards 2
+    V = np.linalg.solve(Rtot[np.ix_(idx, idx)], F)
+    assert np.allclose(V[3:6], 0, atol=1e-10) and np.allclose(V[9:12], 0, atol=1e-10)
+    assert np.allclose(np.cross(V[:3], d), 0, atol=1e-10)
+    return (V[:3] - V[6:9]) @ d
+
+
+def test_squeeze_flow_matches_exact_table():
+    """Anchor 3: approach rate 2F/(X11A − X12A), table at s = 2.5 and s = 2.002."""
+    s_tab, exact, _ = R.load_tables()
+    for s in (2.5, 2.002, 3.7):
+        row = int(np.argmin(np.abs(s_tab - s)))
+        expected = 2.0 / (exact[row, 0] - exact[row, 11])
+        assert abs(_approach_rate(s) / expected - 1) < 1e-7
+
+
+def test_squeeze_flow_near_contact_law():
+    """X11A − X12A → 1/(2ξ) + (9/20) ln(1/ξ) + 1.345572 (README forms): the 1/(4ξ) law."""
+    dev = []
+    for xi in (2e-3, 5e-3):
+        L = np.log(1 / xi)
+        form = 1 / (2 * xi) + 0.45 * L + (0.995419 + 0.350153) + (3 / 56) * xi * L
+        rate = _approach_rate(2.0 + xi)
+        assert abs(rate * form / 2 - 1) < 2e-3  # the form neglects O(ξ)
+        dev.append(abs(rate / (4 * xi) - 1))  # leading order 4ξ: corrections O(ξ ln ξ)
+    assert dev[0] < 0.02 and dev[1] < 0.04 and dev[0] < dev[1]
+    # below h_min the lubrication saturates: the approach rate stops falling
+    r_sat = _approach_rate(2.0 + 1e-4)
+    assert abs(r_sat / _approach_rate(2.0 + R.H_MIN) - 1) < 2e-3
+    assert r_sat > 5 * 4 * 1e-4
+
+
+def test_close_pairs_handle_for_preconditioner():
+    box = fsd.Box((8.0, 8.0, 8.0), 0.12)
+    x = _spread(20, box, seed=5, min_r=2.0005)
+    # move particle 1 next to particle 0 (gap 0.04) where it overlaps nobody
+    rng = np.random.default_rng(1)
+    while True:
+        e = rng.normal(size=3)
+        y = x[0] + 2.04 * e / np.linalg.norm(e)
+        dist = [np.linalg.norm(box.minimum_image(y - z)) for k, z in enumerate(x) if k != 1]
+        if min(dist) > 2.0005:
+            break
+    x[1] = y
+    x = box.wrap(x)
+    nf = NearField(x, box)
+    close = nf.close_R_FU()
+    n = 20
+    ref, count, _ = _brute_force(x, box, r_max=2.1, reach=1)
+    u = (np.arange(n)[:, None] * 11 + np.arange(6)).ravel()
+    assert count >= 2
+    assert np.allclose(close.toarray(), ref[np.ix_(u, u)], atol=1e-12)
+    assert close.nnz < nf.R_FU.nnz
+
+
+def test_bsr_and_matrix_free_agree():
+    box = fsd.Box((9.0, 9.0, 9.0), 0.4)
+    x = _spread(24, box, seed=2)
+    nf = NearField(x, box)
+    rng = np.random.default_rng(0)
+    V, E = rng.normal(size=6 * 24), rng.normal(size=5 * 24)
+    a = nf.apply(V, E)
+    b = nf.apply_matrix_free(V, E)
+    assert np.allclose(a[0], b[0], atol=1e-12) and np.allclose(a[1], b[1], atol=1e-12)
+
+
+def test_tilt_plus_minus_half_equivalent():
+    """Anchor 6: tilt +1/2 and −1/2 describe the same lattice in a cubic box."""
+    L = (6.0, 6.0, 6.0)
+    bm = fsd.Box(L, -0.5)
+    bp = fsd.Box(L, 0.5, wrap=False)
+    x = _spread(10, bm, seed=4)
+    a = NearField(x, bm).dense()
+    b = NearField(x, bp).dense()
+    assert np.allclose(a, b, atol=1e-13 * np.abs(a).max())
