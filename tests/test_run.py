@@ -97,6 +97,11 @@ def test_resume_after_interruption_is_bitwise_identical(tmp_path, monkeypatch):
     monkeypatch.setattr(driver.Simulation, "advance", real_advance)
     with pytest.raises(FileExistsError, match="--resume"):
         run(BASE, tmp_path / "b.nc")
+    # debris of a kill: a half-written temporary file and a segment written
+    # after the last checkpoint; both must be ignored and redone
+    parts = tmp_path / "b.nc.parts"
+    (parts / ".segment_000003.npz.tmp").write_bytes(b"\x00garbage")
+    (parts / "segment_000003.npz").write_bytes(b"not a segment")
     got, _ = arrays(run(BASE, tmp_path / "b.nc", resume=True))
     for k in ref:
         assert np.array_equal(ref[k], got[k]), k

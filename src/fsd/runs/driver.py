@@ -82,7 +82,7 @@ def git_revision() -> str:
 
 
 def _atomic_savez(path: Path, **arrays) -> None:
-    tmp = path.with_name(path.name + ".tmp.npz")
+    tmp = path.with_name("." + path.name + ".tmp")  # never matches segment_*.npz
     with open(tmp, "wb") as f:
         np.savez(f, **arrays)
         f.flush()
@@ -301,9 +301,11 @@ class _Runner:
         complete = False
         if resume and self.ckpt.exists():
             state, box, n_seg, complete = self._load_checkpoint()
-            for stale in self.parts.glob("segment_*.npz"):
-                if int(stale.stem.split("_")[1]) >= n_seg:
-                    stale.unlink()  # written after the checkpoint: redone below
+            for stale in self.parts.glob(".*.tmp"):
+                stale.unlink()  # a write that was interrupted
+            for seg in self.parts.glob("segment_*.npz"):
+                if int(seg.stem.split("_")[1]) >= n_seg:
+                    seg.unlink()  # written after the checkpoint: redone below
             self.sim = Simulation(self.cfg, box)
         else:
             state, box = self._initial()  # may raise before anything is written
