@@ -1,0 +1,435 @@
+"""Real-space part of the Hasimoto-split RPY grand mobility (FTS level).
+
+Notation (``physics.md`` §5).  For a weight w(k) the split kernel is
+``M[w](x) = (3/4π²) ∫ d³k w (1 − Φ) P(k) e^{ik·x} / k² = α I + β x x``
+with Φ(k) = (1 + k²/4ξ²) exp(−k²/4ξ²), and the radial derivatives
+``α_{n+1} = α_n'/r``, ``β_{n+1} = β_n'/r``.  The weights are
+w1 = sinc², w2 = sinc · 3j₁(k)/k, w3 = (3j₁(k)/k)², i.e. the Fourier transforms
+of (unit shell)∗(unit shell), (shell)∗(ball) and (ball)∗(ball).
+
+Each function is split as "unbounded RPY" − "wave part":
+
+* The unbounded part has a closed form.  It is ``α = (3/4)(Δχ − χ'/r)``,
+  ``β = −(3/4)(1/r d/dr)²χ`` with χ = |x| ∗ ρ_w, the biharmonic potential of the
+  pair density ρ_w (ρ = 1/(8πr), (3/8π)(1 − r/2), (3/64π)(4 + r)(2 − r)² for
+  r < 2).  Outside, χ = r + 2c/r by the mean-value theorem (c = 1/3, 4/15, 1/5);
+  inside it is the regular solution of Δ²χ = −8πρ_w matched in value and slope
+  at r = 2 (the match is C³).  For w1 this reproduces the Rotne–Prager–Yamakawa
+  tensor and its regularised form for r < 2 (Rotne & Prager 1969; Yamakawa 1970).
+* The wave part (the same integral with Φ in place of 1 − Φ) is an entire
+  function of r.  It is tabulated on a fine r grid from Gauss–Legendre
+  quadrature and interpolated by cubic Hermite polynomials, with exact
+  derivatives ``α_n' = r α_{n+1}``.
+
+Generalised vectors are 11 per particle: force F (3), torque L (3), packed
+stresslet S (5, ``fsd.tensors`` basis).  Sources enter as (F, D) with the
+force-dipole moment ``D = −S + ½ ε·L`` (D_ab = −S_ab + ½ ε_abc L_c), outputs are
+the Faxén-averaged velocity U and gradient G_ab = ∂_a u_b, returned as
+(U, Ω = ½ ε:G, E = −sym G).  With this sign the grand mobility is symmetric
+positive definite and an isolated sphere has the self blocks 1, 3/4, 9/10.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Order of the tabulated functions: 0..3 = α_0..α_3, 4..7 = β_0..β_3.
+N_FUNC = 8
+
+
+# --------------------------------------------------------------------------
+# unbounded RPY functions, closed forms (see module docstring)
+# --------------------------------------------------------------------------
+@njit(cache=True)
+def rpy_w1(r):
+    """(α, β, α1, β1, α2, β2) of the shell–shell (force–velocity) kernel."""
+    if r >= 2.0:
+        r2 = r * r
+        r3 = r2 * r
+        r5 = r3 * r2
+        r7 = r5 * r2
+        r9 = r7 * r2
+        return (
+            (3.0 * r2 + 2.0) / (4.0 * r3),
+            3.0 * (r2 - 2.0) / (4.0 * r5),
+            -3.0 * (r2 + 2.0) / (4.0 * r5),
+            3.0 * (10.0 - 3.0 * r2) / (4.0 * r7),
+            3.0 * (3.0 * r2 + 10.0) / (4.0 * r7),
+            15.0 * (3.0 * r2 - 14.0) / (4.0 * r9),
+        )
+    r3 = r * r * r
+    return (
+        1.0 - 9.0 * r / 32.0,
+        3.0 / (32.0 * r),
+        -9.0 / (32.0 * r),
+        -3.0 / (32.0 * r3),
+        9.0 / (32.0 * r3),
+        9.0 / (32.0 * r3 * r * r),
+    )
+
+
+@njit(cache=True)
+def rpy_w2(r):
+    """(α, β, α1, β1, α2, β2) of the shell–ball (couplet–velocity) kernel."""
+    if r >= 2.0:
+        r2 = r * r
+        r3 = r2 * r
+        r5 = r3 * r2
+        r7 = r5 * r2
+        r9 = r7 * r2
+        return (
+            (15.0 * r2 + 8.0) / (20.0 * r3),
+            3.0 * (5.0 * r2 - 8.0) / (20.0 * r5),
+            -3.0 * (5.0 * r2 + 8.0) / (20.0 * r5),
+            3.0 * (8.0 - 3.0 * r2) / (4.0 * r7),
+            3.0 * (3.0 * r2 + 8.0) / (4.0 * r7),
+            3.0 * (15.0 * r2 - 56.0) / (4.0 * r9),
+        )
+    return (
+        1.0 - 0.3 * r * r + 5.0 * r * r * r / 64.0,
+        0.15 - 3.0 * r / 64.0,
+        15.0 * r / 64.0 - 0.6,
+        -3.0 / (64.0 * r),
+        15.0 / (64.0 * r),
+        3.0 / (64.0 * r * r * r),
+    )
+
+
+@njit(cache=True)
+def rpy_w3(r):
+    """(α, β, α1, β1, α2, β2) of the ball–ball (couplet–gradient) kernel."""
+    if r >= 2.0:
+        r2 = r * r
+        r3 = r2 * r
+        r5 = r3 * r2
+        r7 = r5 * r2
+        r9 = r7 * r2
+        return (
+            0.75 / r + 0.3 / r3,
+            0.75 / r3 - 0.9 / r5,
+            -0.75 / r3 - 0.9 / r5,
+            -2.25 / r5 + 4.5 / r7,
+            2.25 / r5 + 4.5 / r7,
+            11.25 / r7 - 31.5 / r9,
+        )
+    r2 = r * r
+    r3 = r2 * r
+    return (
+        1.2 - 0.6 * r2 + 15.0 * r3 / 64.0 - 21.0 * r3 * r2 / 2560.0,
+        0.3 - 9.0 * r / 64.0 + 3.0 * r3 / 512.0,
+        -1.2 + 45.0 * r / 64.0 - 21.0 * r3 / 512.0,
+        9.0 * r / 512.0 - 9.0 / (64.0 * r),
+        -63.0 * r / 512.0 + 45.0 / (64.0 * r),
+        9.0 / (512.0 * r) + 9.0 / (64.0 * r3),
+    )
+
+
+# --------------------------------------------------------------------------
+# wave part: quadrature and tabulation (plain numpy/scipy, run once per ξ)
+# --------------------------------------------------------------------------
+def _jn_over_zn(n, z):
+    """j_n(z) / z^n, stable for small z (series) and large z (scipy)."""
+    from scipy.special import spherical_jn
+
+    z = np.asarray(z, dtype=np.float64)
+    out = np.empty_like(z)
+    small = z < 1.0
+    zs = z[small]
+    # Σ_m (−z²/2)^m / (m! (2n + 2m + 1)!!)
+    term = np.full_like(zs, 1.0 / float(np.prod(np.arange(1, 2 * n + 2, 2))))
+    acc = term.copy()
+    for m in range(1, 20):
+        term = term * (-0.5 * zs * zs) / (m * (2 * n + 2 * m + 1))
+        acc += term
+    out[small] = acc
+    zl = z[~small]
+    out[~small] = spherical_jn(n, zl) / zl**n
+    return out
+
+
+def weights(k):
+    """(sinc² k, sinc k · 3j₁(k)/k, (3j₁(k)/k)²) for k ≥ 0."""
+    k = np.asarray(k, dtype=np.float64)
+    s = _jn_over_zn(0, k)
+    q = 3.0 * _jn_over_zn(1, k)
+    return s * s, s * q, q * q
+
+
+def hasimoto(k, xi):
+    """Φ(k) = (1 + k²/4ξ²) exp(−k²/4ξ²)."""
+    t = (np.asarray(k, dtype=np.float64) / (2.0 * xi)) ** 2
+    return (1.0 + t) * np.exp(-t)
+
+
+def _gauss_nodes(kmax, panel=0.6, order=16):
+    x, w = np.polynomial.legendre.leggauss(order)
+    npan = max(1, int(math.ceil(kmax / panel)))
+    edges = np.linspace(0.0, kmax, npan + 1)
+    a, b = edges[:-1, None], edges[1:, None]
+    k = (0.5 * (b - a) * x[None, :] + 0.5 * (a + b)).ravel()
+    wk = (0.5 * (b - a) * w[None, :]).ravel()
+    return k, wk
+
+
+def wave_functions(r, xi, factor=None, kmax=None):
+    """Wave-part functions, shape (3 weights, 8, len(r)).
+
+    ``α_n = (3/π)(−1)^n ∫ w f k^{2n} [J_n(kr) − J_{n+1}(kr)] dk`` and
+    ``β_n = (3/π)(−1)^n ∫ w f k^{2n+2} J_{n+2}(kr) dk`` with J_n(z) = j_n(z)/z^n
+    and f = Φ (default) or any ``factor(k)`` decaying fast enough for ``kmax``.
+    """
+    r = np.atleast_1d(np.asarray(r, dtype=np.float64))
+    if factor is None:
+        kmax = 2.0 * xi * math.sqrt(90.0)
+        fk = None
+    k, wk = _gauss_nodes(kmax)
+    fk = hasimoto(k, xi) if factor is None else factor(k)
+    ws = weights(k)
+    z = k[None, :] * r[:, None]
+    J = [_jn_over_zn(n, z) for n in range(6)]
+    out = np.empty((3, N_FUNC, r.size))
+    for iw in range(3):
+        g = ws[iw] * fk * wk
+        for n in range(4):
+            sgn = (3.0 / math.pi) * (-1.0) ** n
+            out[iw, n] = sgn * ((J[n] - J[n + 1]) @ (g * k ** (2 * n)))
+            out[iw, 4 + n] = sgn * (J[n + 2] @ (g * k ** (2 * n + 2)))
+    return out
+
+
+class RealSpaceTable:
+    """Cubic-Hermite table of the wave-part functions on [0, rmax]."""
+
+    def __init__(self, xi, rmax, h=None):
+        self.xi = float(xi)
+        self.h = float(h) if h is not None else 0.01 / self.xi
+        n = int(math.ceil(rmax / self.h)) + 2
+        self.rmax = (n - 1) * self.h
+        r = np.arange(n) * self.h
+        f = wave_functions(r, self.xi)
+        tab = np.empty((3, N_FUNC, n, 2))
+        tab[..., 0] = f
+        # d/dr f_n = r f_{n+1}; the last order of each family needs one more
+        nxt = np.empty_like(f)
+        nxt[:, 0:3] = f[:, 1:4]
+        nxt[:, 4:7] = f[:, 5:8]
+        extra = _extra_orders(r, self.xi)
+        nxt[:, 3] = extra[:, 0]
+        nxt[:, 7] = extra[:, 1]
+        tab[..., 1] = r[None, None, :] * nxt
+        self.tab = np.ascontiguousarray(tab)
+
+
+def _extra_orders(r, xi):
+    """α_4 and β_4 wave parts, shape (3, 2, len(r)) (for the table slopes)."""
+    kmax = 2.0 * xi * math.sqrt(90.0)
+    k, wk = _gauss_nodes(kmax)
+    ws = weights(k)
+    fk = hasimoto(k, xi)
+    z = k[None, :] * r[:, None]
+    J4, J5, J6 = (_jn_over_zn(n, z) for n in (4, 5, 6))
+    out = np.empty((3, 2, r.size))
+    for iw in range(3):
+        g = ws[iw] * fk * wk
+        out[iw, 0] = (3.0 / math.pi) * ((J4 - J5) @ (g * k**8))
+        out[iw, 1] = (3.0 / math.pi) * (J6 @ (g * k**10))
+    return out
+
+
+# --------------------------------------------------------------------------
+# numba evaluation
+# --------------------------------------------------------------------------
+@njit(cache=True)
+def _herm(tab, iw, f, idx, t, h):
+    y0 = tab[iw, f, idx, 0]
+    y1 = tab[iw, f, idx + 1, 0]
+    d0 = tab[iw, f, idx, 1] * h
+    d1 = tab[iw, f, idx + 1, 1] * h
+    t2 = t * t
+    t3 = t2 * t
+    return (
+        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+        + (t3 - 2.0 * t2 + t) * d0
+        + (-2.0 * t3 + 3.0 * t2) * y1
+        + (t3 - t2) * d1
+    )
+
+
+@njit(cache=True)
+def real_functions(r, tab, h, out):
+    """Real-space scalars at distance r into out[0:14].
+
+    out = [α, β] (w1), [α, β, α1, β1] (w2), [β, α1, β1, α2, β2] (w3) of the
+    (1 − Φ) kernel: unbounded closed form minus the tabulated wave part.
+    """
+    s = r / h
+    idx = int(s)
+    t = s - idx
+    a0, b0, _, _, _, _ = rpy_w1(r)
+    out[0] = a0 - _herm(tab, 0, 0, idx, t, h)
+    out[1] = b0 - _herm(tab, 0, 4, idx, t, h)
+    a0, b0, a1, b1, _, _ = rpy_w2(r)
+    out[2] = a0 - _herm(tab, 1, 0, idx, t, h)
+    out[3] = b0 - _herm(tab, 1, 4, idx, t, h)
+    out[4] = a1 - _herm(tab, 1, 1, idx, t, h)
+    out[5] = b1 - _herm(tab, 1, 5, idx, t, h)
+    _, b0, a1, b1, a2, b2 = rpy_w3(r)
+    out[6] = b0 - _herm(tab, 2, 4, idx, t, h)
+    out[7] = a1 - _herm(tab, 2, 1, idx, t, h)
+    out[8] = b1 - _herm(tab, 2, 5, idx, t, h)
+    out[9] = a2 - _herm(tab, 2, 2, idx, t, h)
+    out[10] = b2 - _herm(tab, 2, 6, idx, t, h)
+
+
+@njit(cache=True)
+def _pair_apply(x, fn, F, D, U, G, sgn):
+    """Add the (F, D) → (U, G) action of one source at relative position x.
+
+    x = x_receiver − x_source; ``sgn`` = +1, or −1 to evaluate at −x (odd parts).
+    U_b = α F_b + β x_b (x·F) − [α1 (xD)_b + β1 x_b (xDx) + β (Dx)_b]
+    G_ab = α1 x_a F_b + β1 x_a x_b (x·F) + β (δ_ab x·F + x_b F_a)
+           − [α1 D_ab + α2 x_a (xD)_b + β2 x_a x_b (xDx)
+              + β1 (x_b (Dx)_a + δ_ab xDx + x_b (xD)_a + x_a (Dx)_b) + β D_ba]
+    (tr D = 0 is used), with each scalar from its own weight.
+    """
+    x0 = sgn * x[0]
+    x1 = sgn * x[1]
+    x2 = sgn * x[2]
+    xs = (x0, x1, x2)
+    xF = x0 * F[0] + x1 * F[1] + x2 * F[2]
+    xD = np.empty(3)
+    Dx = np.empty(3)
+    for a in range(3):
+        xD[a] = x0 * D[0, a] + x1 * D[1, a] + x2 * D[2, a]
+        Dx[a] = D[a, 0] * x0 + D[a, 1] * x1 + D[a, 2] * x2
+    xDx = x0 * Dx[0] + x1 * Dx[1] + x2 * Dx[2]
+    a_1, b_1 = fn[0], fn[1]
+    a_2, b_2, a1_2, b1_2 = fn[2], fn[3], fn[4], fn[5]
+    b_3, a1_3, b1_3, a2_3, b2_3 = fn[6], fn[7], fn[8], fn[9], fn[10]
+    for b in range(3):
+        U[b] += a_1 * F[b] + b_1 * xs[b] * xF - (a1_2 * xD[b] + b1_2 * xs[b] * xDx + b_2 * Dx[b])
+    for a in range(3):
+        for b in range(3):
+            g = a1_2 * xs[a] * F[b] + b1_2 * xs[a] * xs[b] * xF + b_2 * xs[b] * F[a]
+            g -= (
+                a1_3 * D[a, b]
+                + a2_3 * xs[a] * xD[b]
+                + b2_3 * xs[a] * xs[b] * xDx
+                + b1_3 * (xs[b] * Dx[a] + xs[b] * xD[a] + xs[a] * Dx[b])
+                + b_3 * D[b, a]
+            )
+            if a == b:
+                g += b_2 * xF - b1_3 * xDx
+            G[a, b] += g
+
+
+@njit(cache=True)
+def sources(y, basis, F, D):
+    """Packed 11-vectors (N, 11) → forces F (N, 3) and dipoles D (N, 3, 3)."""
+    n = y.shape[0]
+    for p in range(n):
+        for a in range(3):
+            F[p, a] = y[p, a]
+        L0, L1, L2 = y[p, 3], y[p, 4], y[p, 5]
+        for a in range(3):
+            for b in range(3):
+                s = 0.0
+                for m in range(5):
+                    s += y[p, 6 + m] * basis[m, a, b]
+                D[p, a, b] = -s
+        # + ½ ε_abc L_c
+        D[p, 0, 1] += 0.5 * L2
+        D[p, 1, 0] -= 0.5 * L2
+        D[p, 1, 2] += 0.5 * L0
+        D[p, 2, 1] -= 0.5 * L0
+        D[p, 2, 0] += 0.5 * L1
+        D[p, 0, 2] -= 0.5 * L1
+
+
+@njit(cache=True)
+def outputs(U, G, basis, out):
+    """(U, G) → packed (U, Ω = ½ ε:G, E = −sym G) into out (N, 11)."""
+    n = U.shape[0]
+    for p in range(n):
+        for a in range(3):
+            out[p, a] = U[p, a]
+        out[p, 3] = 0.5 * (G[p, 1, 2] - G[p, 2, 1])
+        out[p, 4] = 0.5 * (G[p, 2, 0] - G[p, 0, 2])
+        out[p, 5] = 0.5 * (G[p, 0, 1] - G[p, 1, 0])
+        for m in range(5):
+            s = 0.0
+            for a in range(3):
+                for b in range(3):
+                    s += G[p, a, b] * basis[m, a, b]
+            out[p, 6 + m] = -s  # basis symmetric: picks −sym G
+
+
+@njit(cache=True)
+def real_space_sum(pi, pj, d, r, F, D, tab, h, U, G):
+    """Add the real-space pair sum to U (N,3), G (N,3,3) (serial).
+
+    Pair p: d = x_j + image − x_i.  Particle i receives from j's image at
+    x = −d and j receives from i's image at x = +d.  ``i == j`` rows (a
+    particle's own images, one of each ± pair listed) are handled the same way,
+    which covers both images of the pair.
+    """
+    fn = np.empty(14)
+    for p in range(pi.shape[0]):
+        i = pi[p]
+        j = pj[p]
+        real_functions(r[p], tab, h, fn)
+        _pair_apply(d[p], fn, F[j], D[j], U[i], G[i], -1.0)
+        _pair_apply(d[p], fn, F[i], D[i], U[j], G[j], 1.0)
+
+
+@njit(cache=True)
+def pair_block(x, fn, basis, B):
+    """B (11, 11): packed response at the receiver to unit packed sources at
+    relative position x = x_receiver − x_source (real-space kernel)."""
+    y = np.zeros((1, 11))
+    F = np.empty((1, 3))
+    D = np.empty((1, 3, 3))
+    U = np.empty((1, 3))
+    G = np.empty((1, 3, 3))
+    o = np.empty((1, 11))
+    for c in range(11):
+        y[0, :] = 0.0
+        y[0, c] = 1.0
+        sources(y, basis, F, D)
+        U[:] = 0.0
+        G[:] = 0.0
+        _pair_apply(x, fn, F[0], D[0], U[0], G[0], 1.0)
+        outputs(U, G, basis, o)
+        B[:, c] = o[0]
+
+
+def self_terms(xi):
+    """Real-space self terms (s_U, s_Ω, s_E) (``physics.md`` §5).
+
+    s_U = (1 + 4√π ξ erfc(2ξ) − e^{−4ξ²}) / (4√π ξ); with
+    s_D = −(3/10) erfc(2ξ) − 3/(80√π ξ³) − 9/(40√π ξ) + 3 e^{−4ξ²}(1 + 10ξ²)/(80√π ξ³),
+    Ω = −(5/2) s_D L and E = −3 s_D S.
+    """
+    sp = math.sqrt(math.pi)
+    e = math.exp(-4.0 * xi * xi)
+    erfc = math.erfc(2.0 * xi)
+    s_u = (1.0 + 4.0 * sp * xi * erfc - e) / (4.0 * sp * xi)
+    s_d = (
+        -0.3 * erfc
+        - 3.0 / (80.0 * sp * xi**3)
+        - 9.0 / (40.0 * sp * xi)
+        + 3.0 * e * (1.0 + 10.0 * xi * xi) / (80.0 * sp * xi**3)
+    )
+    return s_u, -2.5 * s_d, -3.0 * s_d
+
+
+@njit(cache=True)
+def add_self(y, s_u, s_w, s_e, out):
+    """out += diag(s_u I3, s_w I3, s_e I5) y for packed (N, 11) arrays."""
+    for p in range(y.shape[0]):
+        for a in range(3):
+            out[p, a] += s_u * y[p, a]
+            out[p, 3 + a] += s_w * y[p, 3 + a]
+        for m in range(5):
+            out[p, 6 + m] += s_e * y[p, 6 + m]

@@ -1,0 +1,179 @@
+"""Gaussian spreading and interpolation on the tilted (Lees–Edwards) grid.
+
+Grid node n = (n1, n2, n3) sits at y = H (n1/N1, n2/N2, n3/N3), H the lattice
+basis.  A particle at fractional position s uses P consecutive nodes in each index
+direction (indices taken modulo N_d): ``start_d + m_d`` for d = 2, 3 with
+``u_d = s_d N_d − start_d``, and in direction 1 a row start that depends on m2,
+``start1(m2) = ⌈s1 N1 − (m2 − u2) hs/hx − P/2⌉``, ``u1(m2) = s1 N1 − start1(m2)``,
+so that every row is centred on the particle in Cartesian x despite the tilt
+(the stencil is then a box of half-width ≥ P h/2 in Euclidean space and no
+tilt factor λ is needed).  The Cartesian offset from the particle to a node is
+``d = ((m1 − u1(m2)) hx + (m2 − u2) hs, (m2 − u2) hy, (m3 − u3) hz)``, hx = Lx/N1,
+hs = (tilt Ly)/N2, hy = Ly/N2, hz = Lz/N3, so the Gaussian
+g(d) = (2πσ²)^{-3/2} exp(−|d|²/2σ²) factorises into gx(m1, m2) gy(m2) gz(m3).
+
+Six real grids are used: 0–2 a force density Σ g F, 3–5 the force density of
+the dipoles, −D_ab ∂_a g = κ d_a D_ab g (κ = 1/σ²) (Fiore et al., J. Chem.
+Phys. 146, 124116 (2017), spreading of the PSE method).  Interpolation is the
+adjoint: U = dV Σ g u, G_ab = dV Σ κ d_a g v_b, dV the cell volume.
+Serial loops: the spread writes to overlapping nodes.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def gaussian_factors(s, dims, P, hx, hs, hy, hz, sigma, start, u, start1, u1, gx, gy, gz):
+    """Per-particle stencil starts, offsets and factorised Gaussian weights."""
+    n = s.shape[0]
+    c = 1.0 / (2.0 * sigma * sigma)
+    norm = (2.0 * math.pi * sigma * sigma) ** -1.5
+    for p in range(n):
+        for d in range(3):
+            t = s[p, d] * dims[d]
+            st = math.ceil(t - 0.5 * P)
+            start[p, d] = st
+            u[p, d] = t - st
+        t1 = s[p, 0] * dims[0]
+        for m2 in range(P):
+            e2 = m2 - u[p, 1]
+            dy = e2 * hy
+            gy[p, m2] = norm * math.exp(-c * dy * dy)
+            st = math.ceil(t1 - e2 * hs / hx - 0.5 * P)
+            start1[p, m2] = st
+            u1[p, m2] = t1 - st
+            for m1 in range(P):
+                dx = (m1 - u1[p, m2]) * hx + e2 * hs
+                gx[p, m1, m2] = math.exp(-c * dx * dx)
+        for m3 in range(P):
+            dz = (m3 - u[p, 2]) * hz
+            gz[p, m3] = math.exp(-c * dz * dz)
+
+
+@njit(cache=True)
+def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
+    """grid[0:3] += Σ_p g F_p, grid[3:6] += Σ_p κ g d_a D_p,ab (grid zeroed by caller)."""
+    n = F.shape[0]
+    P = gy.shape[1]
+    N1, N2, N3 = grid.shape[1], grid.shape[2], grid.shape[3]
+    for p in range(n):
+        f0, f1, f2 = F[p, 0], F[p, 1], F[p, 2]
+        for m2 in range(P):
+            i2 = (start[p, 1] + m2) % N2
+            e2 = m2 - u[p, 1]
+            dy = e2 * hy
+            for m1 in range(P):
+                i1 = (start1[p, m2] + m1) % N1
+                dx = (m1 - u1[p, m2]) * hx + e2 * hs
+                w12 = gx[p, m1, m2] * gy[p, m2]
+                # κ (d_x D_x b + d_y D_y b) part, constant along m3
+                a0 = kappa * (dx * D[p, 0, 0] + dy * D[p, 1, 0])
+                a1 = kappa * (dx * D[p, 0, 1] + dy * D[p, 1, 1])
+                a2 = kappa * (dx * D[p, 0, 2] + dy * D[p, 1, 2])
+                for m3 in range(P):
+                    i3 = (start[p, 2] + m3) % N3
+                    w = w12 * gz[p, m3]
+                    dz = kappa * (m3 - u[p, 2]) * hz
+                    grid[0, i1, i2, i3] += w * f0
+                    grid[1, i1, i2, i3] += w * f1
+                    grid[2, i1, i2, i3] += w * f2
+                    grid[3, i1, i2, i3] += w * (a0 + dz * D[p, 2, 0])
+                    grid[4, i1, i2, i3] += w * (a1 + dz * D[p, 2, 1])
+                    grid[5, i1, i2, i3] += w * (a2 + dz * D[p, 2, 2])
+
+
+@njit(cache=True)
+def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
+    """U_p = dV Σ g grid[0:3]; G_p,ab = dV Σ κ d_a g grid[3+b] (overwrites U, G)."""
+    n = U.shape[0]
+    P = gy.shape[1]
+    N1, N2, N3 = grid.shape[1], grid.shape[2], grid.shape[3]
+    for p in range(n):
+        c0 = 0.0
+        c1 = 0.0
+        c2 = 0.0
+        g = np.zeros((3, 3))
+        for m2 in range(P):
+            i2 = (start[p, 1] + m2) % N2
+            e2 = m2 - u[p, 1]
+            dy = e2 * hy
+            for m1 in range(P):
+                i1 = (start1[p, m2] + m1) % N1
+                dx = (m1 - u1[p, m2]) * hx + e2 * hs
+                w12 = gx[p, m1, m2] * gy[p, m2]
+                s0 = 0.0
+                s1 = 0.0
+                s2 = 0.0
+                z0 = 0.0
+                z1 = 0.0
+                z2 = 0.0
+                v0 = 0.0
+                v1 = 0.0
+                v2 = 0.0
+                for m3 in range(P):
+                    i3 = (start[p, 2] + m3) % N3
+                    w = gz[p, m3]
+                    dz = (m3 - u[p, 2]) * hz
+                    s0 += w * grid[0, i1, i2, i3]
+                    s1 += w * grid[1, i1, i2, i3]
+                    s2 += w * grid[2, i1, i2, i3]
+                    a = grid[3, i1, i2, i3] * w
+                    b = grid[4, i1, i2, i3] * w
+                    cc = grid[5, i1, i2, i3] * w
+                    v0 += a
+                    v1 += b
+                    v2 += cc
+                    z0 += dz * a
+                    z1 += dz * b
+                    z2 += dz * cc
+                c0 += w12 * s0
+                c1 += w12 * s1
+                c2 += w12 * s2
+                g[0, 0] += w12 * dx * v0
+                g[0, 1] += w12 * dx * v1
+                g[0, 2] += w12 * dx * v2
+                g[1, 0] += w12 * dy * v0
+                g[1, 1] += w12 * dy * v1
+                g[1, 2] += w12 * dy * v2
+                g[2, 0] += w12 * z0
+                g[2, 1] += w12 * z1
+                g[2, 2] += w12 * z2
+        U[p, 0] = dV * c0
+        U[p, 1] = dV * c1
+        U[p, 2] = dV * c2
+        for a in range(3):
+            for b in range(3):
+                G[p, a, b] = dV * kappa * g[a, b]
+
+
+@njit(cache=True)
+def wave_multiply(spec, khat, s, q, bs, bq):
+    """In place on spec (6, …): t = s F̂ + q D̂, pt = (I − k̂k̂) t,
+    spec[0:3] = bs pt, spec[3:6] = bq pt (bs = H s, bq = H q, zero at k = 0)."""
+    N1, N2, N3 = s.shape
+    for i in range(N1):
+        for j in range(N2):
+            for l in range(N3):
+                sk = s[i, j, l]
+                qk = q[i, j, l]
+                k0 = khat[0, i, j, l]
+                k1 = khat[1, i, j, l]
+                k2 = khat[2, i, j, l]
+                t0 = sk * spec[0, i, j, l] + qk * spec[3, i, j, l]
+                t1 = sk * spec[1, i, j, l] + qk * spec[4, i, j, l]
+                t2 = sk * spec[2, i, j, l] + qk * spec[5, i, j, l]
+                kt = k0 * t0 + k1 * t1 + k2 * t2
+                t0 -= k0 * kt
+                t1 -= k1 * kt
+                t2 -= k2 * kt
+                b1 = bs[i, j, l]
+                b2 = bq[i, j, l]
+                spec[0, i, j, l] = b1 * t0
+                spec[1, i, j, l] = b1 * t1
+                spec[2, i, j, l] = b1 * t2
+                spec[3, i, j, l] = b2 * t0
+                spec[4, i, j, l] = b2 * t1
+                spec[5, i, j, l] = b2 * t2

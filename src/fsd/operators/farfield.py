@@ -1,0 +1,338 @@
+"""Far-field FTS grand mobility M∞ by positively split Ewald (PSE).
+
+Fiore, Balboa Usabiaga, Donev & Swan, J. Chem. Phys. 146, 124116 (2017) (PSE);
+Fiore & Swan, J. Fluid Mech. 878, 544 (2019) (FTS level); Hasimoto,
+J. Fluid Mech. 5, 317 (1959) (the split).  Formulas and parameter rules:
+``physics.md`` §5.  Conventions: 11 packed components per particle
+[F, L, S(5)] → [U, Ω, E(5)], ``fsd.tensors`` packing; F, L, S are exerted by
+the particle on the fluid, E is minus the Faxén-averaged disturbance strain.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pyfftw
+
+from .. import tensors
+from ..kernels import ewald_real as er
+from ..kernels import spreading as sp
+
+#: Largest |tilt| the grid and stencil are built for (Lees–Edwards wraps to ±1/2).
+TILT_MAX = 0.5
+#: Safety margins on the Gaussian support (measured against direct Ewald).
+M_MARGIN = 100.0
+P_EXTRA = 0
+
+
+@functools.lru_cache(maxsize=16)
+def _table(xi: float, nmax: int) -> er.RealSpaceTable:
+    return er.RealSpaceTable(xi, nmax / xi)
+
+
+def real_space_table(xi: float, rmax: float) -> er.RealSpaceTable:
+    """Cached wave-part table for ξ covering [0, rmax] (at least)."""
+    return _table(float(xi), int(math.ceil(rmax * xi)) + 1)
+
+
+def real_space_cutoff(xi: float, tol: float) -> float:
+    """Smallest r beyond which every real-space function is below tol/2.
+
+    The functions are made dimensionless with powers of r (α, β r², α1 r, …);
+    they decay like a polynomial in ξr times exp(−ξ²r²), so the rule
+    r_cut = √(−ln ε)/ξ of ``physics.md`` §5 is a lower bound that this scan
+    refines (the polynomial prefactor grows with ξ a).
+    """
+    lt = -math.log(tol)
+    rmax = (math.sqrt(lt) + 2.0 + 2.0 * xi) / xi
+    tab = real_space_table(xi, rmax)
+    r = np.linspace(math.sqrt(lt) / xi, rmax, 400)
+    mags = np.empty(r.size)
+    fn = np.empty(14)
+    for i, ri in enumerate(r):
+        er.real_functions(ri, tab.tab, tab.h, fn)
+        mags[i] = max(
+            abs(fn[0]), abs(fn[1]) * ri * ri, abs(fn[3]) * ri, abs(fn[4]) * ri,
+            abs(fn[5]) * ri**3, abs(fn[6]) * ri, abs(fn[7]), abs(fn[8]) * ri * ri,
+            abs(fn[9]) * ri * ri, abs(fn[10]) * ri**4,
+        )  # fmt: skip
+    above = np.nonzero(mags > 0.5 * tol)[0]
+    if above.size == 0:
+        return float(r[0])
+    if above[-1] == r.size - 1:
+        raise ValueError("real_space_cutoff: the real-space kernel did not decay in range")
+    return float(r[above[-1] + 1])
+
+
+def fft_size(n: int) -> int:
+    """Smallest 2^a 3^b 5^c ≥ n."""
+    n = max(int(n), 1)
+    while True:
+        m = n
+        for p in (2, 3, 5):
+            while m % p == 0:
+                m //= p
+        if m == 1:
+            return n
+        n += 1
+
+
+def _erfcinv(y: float) -> float:
+    from scipy.special import erfcinv
+
+    return float(erfcinv(y))
+
+
+@dataclass(frozen=True)
+class PSEParameters:
+    """Splitting, cutoff, grid and Gaussian parameters (``physics.md`` §5)."""
+
+    tol: float
+    xi: float
+    r_cut: float
+    k_max: float
+    grid: tuple
+    P: int
+    m: float
+    eta: float
+    sigma: float
+
+    @classmethod
+    def from_tolerance(cls, box, tol: float, xi: float) -> PSEParameters:
+        lt = -math.log(tol)
+        r_cut = real_space_cutoff(xi, tol)
+        k_max = 2.0 * math.sqrt(lt) * xi + 1.0
+        # the Brillouin zone of the tilted grid holds the ball |k| ≤ k_max when
+        # N_d ≥ k_max |a_d| / π; |a2| = Ly √(1 + tilt²) at the largest tilt
+        a = np.array(
+            [box.L[0], box.L[1] * math.sqrt(1.0 + TILT_MAX**2), box.L[2]], dtype=np.float64
+        )
+        grid = tuple(fft_size(math.ceil(k_max * a[d] / math.pi + 1.0)) for d in range(3))
+        # Gaussian width and support.  The stencil rows follow the tilt
+        # (kernels/spreading.py), so the tilt factor λ of physics.md §5 is 1.
+        # Truncation: erfc(m/√2) ≤ ε/c, c = 100 (ln ε / ln 10⁻³)⁴ below 10⁻³.  Grid quadrature of the Gaussians:
+        # its error, measured against direct Ewald, is ≈ 5 exp(−16 (σ/h)²), so
+        # σ/h = √((−ln ε + 2.7)/16).  Then P = ⌈2 m σ/h⌉, w = P h/2, η = (2w/m)² ξ².
+        margin = M_MARGIN * max(1.0, lt / math.log(1e3)) ** 4
+        m_min = math.sqrt(2.0) * _erfcinv(tol / margin)
+        s_h = math.sqrt((lt + 2.7) / 16.0)
+        P = int(math.ceil(2.0 * m_min * s_h)) + P_EXTRA
+        while True:
+            h = max(box.L[d] / grid[d] for d in range(3))
+            sigma = s_h * h
+            eta = 4.0 * sigma * sigma * xi * xi
+            if eta < 0.9:
+                break
+            grid = tuple(fft_size(g + 1) for g in grid)
+        m = P / (2.0 * s_h)
+        if P > min(grid):
+            raise ValueError("PSE parameters: the Gaussian support exceeds the grid")
+        return cls(tol, xi, r_cut, k_max, grid, P, m, eta, sigma)
+
+
+def choose_xi(box, n: int, tol: float) -> float:
+    """ξ balancing the real-space pair sum against the grid work.
+
+    Cost model (per apply, calibrated on this code with ``bench/bench_farfield.py``):
+    real space ∝ N n (4π/3) r_cut³ with r_cut = √(−ln ε)/ξ; grid ∝ N_grid log N_grid
+    with N_grid ∝ V (k_max/π)³.  ξ is then raised, if needed, so that r_cut is at
+    most half the smallest box width: in small boxes the pair sum would otherwise
+    run over many periodic images.
+    """
+    lt = -math.log(tol)
+    V = box.volume
+    dens = n / V
+    xis = np.geomspace(0.1, 4.0, 200)
+    # r_cut ξ ≈ √(−ln ε) + 1.4 (ξ − 1/4): a fit to real_space_cutoff
+    rc = (math.sqrt(lt) + 1.4 * np.maximum(xis - 0.25, 0.0)) / xis
+    real = 60e-9 * n * dens * (4.0 * math.pi / 3.0) * rc**3
+    kmax = 2.0 * math.sqrt(lt) * xis + 1.0
+    ng = 1.12 * V * (kmax / math.pi) ** 3
+    grid = 12 * 2.5e-9 * ng * np.log2(np.maximum(ng, 2.0)) + 8e-9 * ng * 6
+    xi = float(xis[np.argmin(real + grid)])
+    # smallest width over all tilts |δ| ≤ 1/2, so that ξ (and the grid) do not
+    # change as the Lees–Edwards tilt advances
+    wmin = min(box.L[0] / math.sqrt(1.0 + TILT_MAX**2 * (box.L[1] / box.L[0]) ** 2), *box.L[1:])
+    xi_min = 2.0 * (math.sqrt(lt) + 0.5) / float(wmin)
+    return round(max(xi, xi_min), 3)
+
+
+_PLANS: dict = {}
+
+
+def _plans(shape, threads):
+    """(real array, complex array, forward, backward) cached per grid shape."""
+    key = (tuple(shape), int(threads))
+    if key not in _PLANS:
+        rshape = (6,) + tuple(shape)
+        cshape = (6, shape[0], shape[1], shape[2] // 2 + 1)
+        rarr = pyfftw.empty_aligned(rshape, dtype="float64")
+        carr = pyfftw.empty_aligned(cshape, dtype="complex128")
+        flags = ("FFTW_MEASURE", "FFTW_DESTROY_INPUT")
+        fwd = pyfftw.FFTW(
+            rarr, carr, axes=(1, 2, 3), direction="FFTW_FORWARD", threads=threads, flags=flags
+        )
+        bwd = pyfftw.FFTW(
+            carr, rarr, axes=(1, 2, 3), direction="FFTW_BACKWARD", threads=threads, flags=flags
+        )
+        _PLANS[key] = (rarr, carr, fwd, bwd)
+    return _PLANS[key]
+
+
+@functools.lru_cache(maxsize=8)
+def _multipliers(L, tilt, grid, xi, eta):
+    """k̂, sinc, q, H sinc / N_grid, H q / N_grid on the half-spectrum grid."""
+    from ..box import Box
+
+    box = Box(L, tilt, wrap=False)
+    N1, N2, N3 = grid
+    n1 = np.fft.fftfreq(N1, 1.0 / N1)
+    n2 = np.fft.fftfreq(N2, 1.0 / N2)
+    n3 = np.arange(N3 // 2 + 1, dtype=np.float64)
+    B = box.reciprocal
+    nn = np.stack(np.meshgrid(n1, n2, n3, indexing="ij"), axis=0)
+    k = np.einsum("ab,b...->a...", B, nn)
+    kn = np.sqrt(np.einsum("a...,a...->...", k, k))
+    kn_safe = np.where(kn > 0, kn, 1.0)
+    khat = k / kn_safe
+    s = er._jn_over_zn(0, kn)
+    q = 3.0 * er._jn_over_zn(1, kn)
+    t = (kn / (2.0 * xi)) ** 2
+    H = 6.0 * math.pi * (1.0 + t) * np.exp(-(1.0 - eta) * t) / kn_safe**2
+    H[kn == 0] = 0.0
+    # drop the Nyquist planes of even grids (their ± partners are not both present)
+    for d, Nd in enumerate(grid):
+        if Nd % 2 == 0:
+            idx = [slice(None)] * 3
+            idx[d] = N1 // 2 if d == 0 else (N2 // 2 if d == 1 else N3 // 2)
+            H[tuple(idx)] = 0.0
+    H /= N1 * N2 * N3
+    c = np.ascontiguousarray
+    return c(khat), c(s), c(q), c(H * s), c(H * q)
+
+
+class FarFieldMobility:
+    """Reusable PSE far-field grand mobility for one configuration.
+
+    ``apply(F, L, S) -> (U, Omega, E)`` with S, E (N, 3, 3) symmetric traceless;
+    ``matvec(y)`` on packed (11N,) vectors; ``timings`` holds the last breakdown.
+    """
+
+    def __init__(self, positions, box, tol=1e-3, xi=None, threads=1):
+        x = np.ascontiguousarray(np.atleast_2d(np.asarray(positions, dtype=np.float64)))
+        if abs(box.tilt) > TILT_MAX + 1e-12:
+            raise ValueError(f"FarFieldMobility: |tilt| ≤ {TILT_MAX} required, got {box.tilt}")
+        if not 0 < tol < 1:
+            raise ValueError(f"FarFieldMobility: tol must be in (0, 1), got {tol}")
+        self.box = box
+        self.n = x.shape[0]
+        self.threads = int(threads)
+        if xi is None:
+            xi = choose_xi(box, self.n, tol)
+        self.params = p = PSEParameters.from_tolerance(box, tol, float(xi))
+        self.table = real_space_table(p.xi, p.r_cut)
+        pl = box.pairs(x, p.r_cut)
+        self.pairs = pl
+        self._pi = np.ascontiguousarray(pl.i.astype(np.int64))
+        self._pj = np.ascontiguousarray(pl.j.astype(np.int64))
+        self._pd = np.ascontiguousarray(pl.d)
+        self._pr = np.ascontiguousarray(pl.r)
+        self.self_terms = er.self_terms(p.xi)
+        # grid and Gaussian stencil
+        N1, N2, N3 = p.grid
+        Lx, Ly, Lz = (float(v) for v in box.L)
+        self._h = (Lx / N1, box.shift / N2, Ly / N2, Lz / N3)
+        self._dV = box.volume / (N1 * N2 * N3)
+        self._kappa = 1.0 / p.sigma**2
+        s = box.fractional(x)
+        n, P = self.n, p.P
+        self._start = np.empty((n, 3), dtype=np.int64)
+        self._u = np.empty((n, 3))
+        self._start1 = np.empty((n, P), dtype=np.int64)
+        self._u1 = np.empty((n, P))
+        self._gx = np.empty((n, P, P))
+        self._gy = np.empty((n, P))
+        self._gz = np.empty((n, P))
+        sp.gaussian_factors(
+            s, np.array(p.grid, dtype=np.int64), P, *self._h, p.sigma,
+            self._start, self._u, self._start1, self._u1, self._gx, self._gy, self._gz,
+        )  # fmt: skip
+        self._stencil = (self._start, self._u, self._start1, self._u1, self._gx, self._gy, self._gz)
+        self._rarr, self._carr, self._fwd, self._bwd = _plans(p.grid, self.threads)
+        self._mult = _multipliers(
+            tuple(float(v) for v in box.L), float(box.tilt), p.grid, p.xi, p.eta
+        )
+        self._basis = np.ascontiguousarray(tensors.BASIS)
+        self.timings = {}
+
+    @property
+    def xi(self) -> float:
+        return self.params.xi
+
+    def matvec(self, y):
+        """M∞ y for a packed vector y of length 11N (or shape (N, 11))."""
+        y = np.ascontiguousarray(np.asarray(y, dtype=np.float64).reshape(self.n, 11))
+        return self._apply_packed(y).ravel()
+
+    def apply(self, F, L, S):
+        """(U, Ω, E) for forces F, torques L (N, 3) and stresslets S (N, 3, 3)."""
+        y = np.empty((self.n, 11))
+        y[:, :3] = F
+        y[:, 3:6] = L
+        y[:, 6:] = tensors.pack(S)
+        out = self._apply_packed(y)
+        return out[:, :3].copy(), out[:, 3:6].copy(), tensors.unpack(out[:, 6:])
+
+    def _apply_packed(self, y):
+        n = self.n
+        t0 = time.perf_counter()
+        F = np.empty((n, 3))
+        D = np.empty((n, 3, 3))
+        er.sources(y, self._basis, F, D)
+        grid = self._rarr
+        grid[...] = 0.0
+        sp.spread(F, D, *self._stencil, *self._h,
+                  self._kappa, grid)  # fmt: skip
+        t1 = time.perf_counter()
+        self._fwd.execute()
+        t2 = time.perf_counter()
+        sp.wave_multiply(self._carr, *self._mult)
+        t3 = time.perf_counter()
+        self._bwd.execute()
+        t4 = time.perf_counter()
+        U = np.empty((n, 3))
+        G = np.empty((n, 3, 3))
+        sp.interpolate(grid, *self._stencil, *self._h,
+                       self._kappa, self._dV, U, G)  # fmt: skip
+        t5 = time.perf_counter()
+        tab = self.table
+        er.real_space_sum(self._pi, self._pj, self._pd, self._pr, F, D, tab.tab, tab.h, U, G)
+        out = np.empty((n, 11))
+        er.outputs(U, G, self._basis, out)
+        er.add_self(y, *self.self_terms, out)
+        t6 = time.perf_counter()
+        self.timings = {
+            "spread": t1 - t0,
+            "fft": (t2 - t1) + (t4 - t3),
+            "multiply": t3 - t2,
+            "interpolate": t5 - t4,
+            "real": t6 - t5,
+            "total": t6 - t0,
+        }
+        return out
+
+
+def mobility(positions, box, F, L, S, *, tol=1e-3, xi=None):
+    """Far-field FTS mobility: (U, Ω, E) = M∞ (F, L, S) by PSE.
+
+    positions (N, 3), forces F and torques L (N, 3) exerted on the fluid,
+    stresslets S (N, 3, 3) symmetric traceless.  Returns U (N, 3), Ω (N, 3) and
+    E (N, 3, 3) = minus the Faxén-averaged disturbance rate of strain
+    (units a = 1, 6πηa = 1; ``physics.md`` §5).
+    """
+    op = FarFieldMobility(positions, box, tol=tol, xi=xi)
+    return op.apply(F, L, S)
