@@ -26,6 +26,7 @@ D0, the zero-shear total diffusivity of shakers (Pe = γ̇a²/D0), is the slope 
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
@@ -227,11 +228,25 @@ def fit_total_diffusivity(curves, fit_range=None) -> dict[str, Estimate]:
 def diffusivities(
     ds, t0: float | None = None, *, groups: int = 8, fit_range=None, max_lag_fraction=0.5
 ) -> dict[str, Estimate]:
-    """D_yy, D_xy, D_zz, C_yy, C_xy and (always) D0 = the ⟨|Δr|²⟩/6 slope of one run."""
-    curves = msd_curves(ds, t0, groups=groups, max_lag_fraction=max_lag_fraction)
+    """D_yy, D_xy, D_zz, C_yy, C_xy of one run, and D0 (⟨|Δr|²⟩/6 slope) if γ̇ = 0.
+
+    Warns when the unwrapped positions are not a Lees–Edwards lab-frame
+    trajectory (:func:`unwrap_consistency`): D_xy and C_xy are then unreliable.
+    """
     gd = C.attr(ds, "shear_rate", 0.0)
+    if gd != 0:
+        bad = unwrap_consistency(ds)
+        if bad > 1e-6 * float(np.max(C.box_lengths(ds))):
+            warnings.warn(
+                f"unwrapped_position is not advected with the unwrapped y (mismatch {bad:.3g}); "
+                "D_xy and C_xy from this run are unreliable",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+    curves = msd_curves(ds, t0, groups=groups, max_lag_fraction=max_lag_fraction)
     out = fit_shear_diffusivities(curves, gd, fit_range)
-    out.update(fit_total_diffusivity(curves, fit_range))
+    if gd == 0:
+        out.update(fit_total_diffusivity(curves, fit_range))
     return out
 
 

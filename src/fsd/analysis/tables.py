@@ -1,0 +1,239 @@
+"""Tidy tables: one small table per reduction of one run, and merges for the figures.
+
+Scalar table (one row per observable): the run parameters (``RUN_KEYS``),
+``quantity``, ``value``, ``stderr``, ``n_eff``, and the steady window ``t0``
+and ``settled``.  Curve tables (g(r), P(p), …) are long tables with their
+coordinates as columns plus the run parameters.  Both are written as CSV.
+
+After merging the scalar tables of many runs, :func:`wide_table` gives one row
+per run and :func:`add_rest_normalisation` pairs each sheared run with the
+γ̇ = 0 run of the same (N, φ, B1, B2, τ_r) to add Φ/Φ_0, Φ_ext/Φ_0, Φ_int/Φ_0,
+N1/Π0, N2/Π0 and, for shakers, Pe = γ̇a²/D0.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import _common as C
+from .dynamics import diffusivities
+from .orientation import orientation_distribution, orientation_observables
+from .rheology import rest_dissipation, stress_observables
+from .structure import structure_observables
+from .theory import abp_swim_diffusivity, peclet_prime
+
+__all__ = [
+    "RUN_KEYS",
+    "run_parameters",
+    "reduce_scalars",
+    "reduce_curves",
+    "write_table",
+    "read_table",
+    "merge_tables",
+    "wide_table",
+    "add_rest_normalisation",
+]
+
+#: Columns that identify a run in every table.
+RUN_KEYS = ("N", "phi", "B1", "B2", "shear_rate", "tau_r", "seed", "model")
+_MATCH = ("N", "phi", "B1", "B2", "tau_r", "model")
+
+
+def run_parameters(ds) -> dict:
+    """The identifying parameters of a run, from the global attributes."""
+    out = {}
+    for k in RUN_KEYS:
+        out[k] = str(ds.attrs.get(k, "")) if k == "model" else C.attr(ds, k, math.nan)
+    out["N"] = int(ds.sizes["particle"])
+    out["kind"] = _kind(out)
+    return out
+
+
+def _kind(p) -> str:
+    if p["B1"] != 0:
+        return "abp"
+    if p["B2"] != 0:
+        return "shaker"
+    return "passive"
+
+
+def reduce_scalars(
+    ds, t0: float | None = None, *, dynamics: bool = True, fit_range=None, groups: int = 8
+) -> pd.DataFrame:
+    """Every scalar observable of one run as a tidy table.
+
+    Stress/dissipation (:func:`.rheology.stress_observables`), for γ̇ = 0 runs
+    also the Φ_0 parts (:func:`.rheology.rest_dissipation`), orientation
+    order (:func:`.orientation.orientation_observables`) and, with
+    ``dynamics``, the eq:msd diffusivities (:func:`.dynamics.diffusivities`).
+    For ABPs the table also holds D0 = U_s²τ_r/3 (as ``D0_swim``), Pe and Pe′.
+    """
+    state = C.run_steady_state(ds)
+    if t0 is None:
+        t0 = state.t0
+        settled = state.settled
+    else:
+        settled = bool(t0 >= state.t0)
+    params = run_parameters(ds)
+    rows = {}
+    rows.update(stress_observables(ds, t0))
+    if params["shear_rate"] == 0:
+        rest = rest_dissipation(ds, t0)
+        rows.update({k: v for k, v in rest.items() if k not in ("Phi0", "Pi0")})
+    rows.update(orientation_observables(ds, t0))
+    if dynamics:
+        try:
+            rows.update(diffusivities(ds, t0, groups=groups, fit_range=fit_range))
+        except ValueError:
+            pass  # too few frames or unequal spacing: no diffusivities for this run
+    records = [
+        {"quantity": k, "value": v.value, "stderr": v.stderr, "n_eff": v.n_eff}
+        for k, v in rows.items()
+    ]
+    if params["kind"] == "abp":
+        d0 = abp_swim_diffusivity(params["B1"], params["tau_r"])
+        records.append({"quantity": "D0_swim", "value": d0, "stderr": 0.0, "n_eff": math.nan})
+        gd = params["shear_rate"]
+        records.append({"quantity": "Pe", "value": gd / d0, "stderr": 0.0, "n_eff": math.nan})
+        records.append(
+            {
+                "quantity": "Pe_prime",
+                "value": float(peclet_prime(gd, params["tau_r"])),
+                "stderr": 0.0,
+                "n_eff": math.nan,
+            }
+        )
+    df = pd.DataFrame.from_records(records)
+    for k, v in params.items():
+        df[k] = v
+    df["t0"] = float(t0)
+    df["settled"] = bool(settled)
+    return df[list(params) + ["quantity", "value", "stderr", "n_eff", "t0", "settled"]]
+
+
+def reduce_curves(
+    ds, t0: float | None = None, *, stride: int = 1, r_max=None, grid=None, **structure_kw
+) -> dict[str, pd.DataFrame]:
+    """Curve tables of one run: ``rdf``, ``contact_mu``, ``shear_plane``,
+    ``contact_directions`` and ``orientation``  (P(p); map lon/lat in degrees)."""
+    params = run_parameters(ds)
+    acc = structure_observables(ds, t0, stride=stride, r_max=r_max, grid=grid, **structure_kw)
+    out = {}
+    g = acc.rdf()
+    out["rdf"] = pd.DataFrame(g)
+    m = acc.contact_orientation()
+    out["contact_mu"] = pd.DataFrame({k: m[k] for k in ("mu", "density", "density_stderr")})
+    sp = acc.shear_plane()
+    rr, tt = np.meshgrid(sp["r"], sp["theta"], indexing="ij")
+    out["shear_plane"] = pd.DataFrame(
+        {"r": rr.ravel(), "theta_deg": np.degrees(tt).ravel(), "g": sp["g"].ravel()}
+    )
+    out["contact_directions"] = _sphere_frame(acc.contact_directions())
+    out["orientation"] = _sphere_frame(orientation_distribution(ds, t0, grid=grid))
+    for df in out.values():
+        for k, v in params.items():
+            df[k] = v
+    return out
+
+
+def _sphere_frame(d) -> pd.DataFrame:
+    return pd.DataFrame(
+        {
+            "lon_deg": np.degrees(d["lon"]).ravel(),
+            "lat_deg": np.degrees(d["lat"]).ravel(),
+            "P": d["P"].ravel(),
+            "P_stderr": d["P_stderr"].ravel(),
+        }
+    )
+
+
+def write_table(df: pd.DataFrame, path) -> Path:
+    """Write a table as CSV (creating parent directories)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    df.to_csv(path, index=False)
+    return path
+
+
+def read_table(path) -> pd.DataFrame:
+    return pd.read_csv(path)
+
+
+def merge_tables(paths) -> pd.DataFrame:
+    """Concatenate tables of many runs (same columns) into one."""
+    frames = [read_table(p) if not isinstance(p, pd.DataFrame) else p for p in paths]
+    if not frames:
+        return pd.DataFrame()
+    return pd.concat(frames, ignore_index=True)
+
+
+def wide_table(df: pd.DataFrame) -> pd.DataFrame:
+    """One row per run: columns ``<quantity>`` and ``<quantity>_err`` from a merged scalar table.
+
+    Runs repeated with several seeds stay separate rows (``seed`` is a key).
+    """
+    keys = [k for k in RUN_KEYS if k in df.columns] + ["kind"]
+    keys = [k for k in keys if k in df.columns]
+    idx = df[keys].apply(lambda col: col.map(str)).agg("|".join, axis=1)
+    val = df.assign(_run=idx).pivot_table(index="_run", columns="quantity", values="value")
+    err = df.assign(_run=idx).pivot_table(index="_run", columns="quantity", values="stderr")
+    err.columns = [f"{c}_err" for c in err.columns]
+    first = df.assign(_run=idx).groupby("_run")[keys + ["t0", "settled"]].first()
+    return pd.concat([first, val, err], axis=1).reset_index(drop=True)
+
+
+def _ratio(a, sa, b, sb):
+    r = a / b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel = np.sqrt(np.where(a != 0, (sa / a) ** 2, 0.0) + (sb / b) ** 2)
+        err = np.where(a != 0, np.abs(r) * rel, np.abs(sa / b))
+    return r, err
+
+
+def add_rest_normalisation(wide: pd.DataFrame) -> pd.DataFrame:
+    """Add Φ/Φ_0, Φ_ext/Φ_0, Φ_int/Φ_0, N1/Π0, N2/Π0 (and Pe for shakers) from γ̇ = 0 partners.
+
+    The partner of a run is the γ̇ = 0 run with equal (N, φ, B1, B2, τ_r,
+    model); several seeds of the partner are averaged (errors combined as the
+    error of a mean of independent runs).  Runs without partner get NaN.
+    """
+    out = wide.copy()
+    keys = [k for k in _MATCH if k in out.columns]
+    rest = out[out["shear_rate"] == 0]
+
+    def _agg(g):
+        res = {}
+        for q, src in (("Phi0", "Phi_int"), ("Pi0", "Pi"), ("D0", "D0")):
+            if src in g:
+                v = g[src].to_numpy(dtype=float)
+                e = g.get(f"{src}_err", pd.Series(np.zeros(len(g)))).to_numpy(dtype=float)
+                res[q] = np.nanmean(v)
+                res[f"{q}_err"] = np.sqrt(np.nansum(e**2)) / max(np.sum(np.isfinite(v)), 1)
+        return pd.Series(res)
+
+    if rest.empty:
+        ref = pd.DataFrame(columns=keys)
+    else:
+        ref = rest.groupby(keys, dropna=False)[list(rest.columns)].apply(_agg).reset_index()
+    merged = out.merge(ref, on=keys, how="left", suffixes=("", "_rest"))
+    for q in ("Phi", "Phi_ext", "Phi_int"):
+        if q in merged and "Phi0" in merged:
+            r, e = _ratio(merged[q], merged[f"{q}_err"], merged["Phi0"], merged["Phi0_err"])
+            merged[f"{q}_over_Phi0"], merged[f"{q}_over_Phi0_err"] = r, e
+    for q in ("N1", "N2"):
+        if q in merged and "Pi0" in merged:
+            r, e = _ratio(merged[q], merged[f"{q}_err"], merged["Pi0"], merged["Pi0_err"])
+            merged[f"{q}_over_Pi0"], merged[f"{q}_over_Pi0_err"] = r, e
+    if "D0" in merged.columns and "kind" in merged.columns:
+        shaker = merged["kind"] == "shaker"
+        d0 = merged["D0_rest"] if "D0_rest" in merged else merged["D0"]
+        d0e = merged["D0_err_rest"] if "D0_err_rest" in merged else merged["D0_err"]
+        pe = merged["shear_rate"] / d0
+        pe_err = np.abs(pe) * d0e / np.abs(d0)
+        merged.loc[shaker, "Pe"] = pe[shaker]
+        merged.loc[shaker, "Pe_err"] = pe_err[shaker]
+    return merged

@@ -1,0 +1,98 @@
+"""Per-run tidy tables, CSV round trip, merging, and pairing with the γ̇ = 0 run."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from fsd.analysis import tables
+from fsd.analysis.synthetic import brownian_shear_positions, trajectory_dataset
+from fsd.tensors import to_pairs
+
+ETA = 1 / (6 * math.pi)
+L = np.array([12.0, 12.0, 12.0])
+D = 0.05
+
+
+def _run(rng, gd, sxy, pi, phi_int, n1=0.0, B1=0.0, B2=0.1, tau_r=math.nan, seed=0):
+    nf, ns, N = 200, 4000, 64
+    xu = brownian_shear_positions(rng, N, nf, 0.5, D, gd, L, substeps=1)
+    t = np.arange(ns) * 0.025
+    sig = np.zeros((ns, 3, 3))
+    noise = 1e-4 * rng.standard_normal((ns, 3))
+    sig[:, 0, 0] = -pi + 2 * n1 / 3 + noise[:, 0]
+    sig[:, 1, 1] = -pi - n1 / 3 + noise[:, 1]
+    sig[:, 2, 2] = -pi - n1 / 3 - noise[:, 0] - noise[:, 1]
+    sig[:, 0, 1] = sig[:, 1, 0] = sxy + 1e-4 * rng.standard_normal(ns)
+    return trajectory_dataset(
+        box_L=L,
+        frame_time=np.arange(nf) * 0.5,
+        unwrapped_position=xu,
+        sample_time=t,
+        stress_hydro=to_pairs(sig),
+        Phi_int=phi_int + 1e-6 * rng.standard_normal(ns),
+        shear_rate=gd,
+        B1=B1,
+        B2=B2,
+        tau_r=tau_r,
+        seed=seed,
+    )
+
+
+def test_reduce_write_merge_and_normalise(rng, tmp_path):
+    rest = _run(rng, 0.0, 0.0, pi=0.02, phi_int=0.001)
+    sheared = _run(rng, 0.4, 0.003, pi=0.02, phi_int=0.0012, n1=-0.004)
+    paths = []
+    for name, ds in (("rest", rest), ("sheared", sheared)):
+        df = tables.reduce_scalars(ds, t0=0.0, fit_range=(2.0, 40.0))
+        assert {"quantity", "value", "stderr", "n_eff", "t0", "settled"} <= set(df.columns)
+        paths.append(tables.write_table(df, tmp_path / f"{name}.csv"))
+    merged = tables.merge_tables(paths)
+    wide = tables.wide_table(merged)
+    assert len(wide) == 2
+    out = tables.add_rest_normalisation(wide)
+    row = out[out["shear_rate"] == 0.4].iloc[0]
+    # Φ/Φ_0 with Φ = ηγ̇² + Σ_xy γ̇ + Φ_int (eq:edi-def) and Φ_0 = Φ_int at rest
+    expect = (ETA * 0.16 + 0.003 * 0.4 + 0.0012) / 0.001
+    assert row["Phi_over_Phi0"] == pytest.approx(expect, rel=1e-3)
+    assert row["Phi_int_over_Phi0"] == pytest.approx(1.2, rel=1e-3)
+    assert row["N1_over_Pi0"] == pytest.approx(-0.2, rel=0.02)
+    assert row["eta_r"] == pytest.approx(1 + 0.003 / (ETA * 0.4), rel=1e-3)
+    # shaker Pe = γ̇a²/D0 with D0 from the rest run's total diffusivity (D = 0.05)
+    assert row["Pe"] == pytest.approx(0.4 / D, rel=0.15)
+    assert abs(row["Pe"] - 0.4 / D) < 4 * row["Pe_err"]
+    # the rest run itself: Φ/Φ_0 = 1 exactly
+    r0 = out[out["shear_rate"] == 0].iloc[0]
+    assert r0["Phi_over_Phi0"] == pytest.approx(1.0)
+
+
+def test_abp_table_has_swim_diffusivity_and_pe(rng):
+    ds = _run(rng, 0.2, 0.001, pi=0.01, phi_int=0.0, B1=0.1, B2=0.0, tau_r=45.0)
+    df = tables.reduce_scalars(ds, t0=0.0, dynamics=False)
+    q = df.set_index("quantity")["value"]
+    d0 = (2 * 0.1 / 3) ** 2 * 45 / 3  # U_s²τ_r/3
+    assert q["D0_swim"] == pytest.approx(d0)
+    assert q["Pe"] == pytest.approx(0.2 / d0)
+    assert q["Pe_prime"] == pytest.approx(2 * 0.2 * 45)
+    assert df["kind"].iloc[0] == "abp"
+
+
+def test_reduction_from_a_netcdf_file(rng, tmp_path):
+    ds = _run(rng, 0.3, 0.002, pi=0.01, phi_int=0.0005)
+    path = tmp_path / "run.nc"
+    ds.to_netcdf(path, engine="netcdf4")
+    with xr.open_dataset(path, engine="netcdf4") as lazy:
+        df = tables.reduce_scalars(lazy, t0=0.0, dynamics=False)
+        curves = tables.reduce_curves(lazy, t0=0.0, stride=20, dr=0.5)
+    q = df.set_index("quantity")["value"]
+    assert q["eta_r"] == pytest.approx(1 + 0.002 / (ETA * 0.3), rel=1e-3)
+    g = curves["rdf"]
+    assert set(g.columns) >= {"r", "g", "g_stderr", "phi", "shear_rate"}
+    w = g["r"] ** 2
+    assert np.sum(g["g"] * w) / np.sum(w) == pytest.approx(1.0, abs=0.1)
+    P = curves["orientation"]["P"]
+    assert P.mean() == pytest.approx(1.0)
+    for name, frame in curves.items():
+        tables.write_table(frame, tmp_path / f"{name}.csv")
+        assert len(tables.read_table(tmp_path / f"{name}.csv")) == len(frame)
