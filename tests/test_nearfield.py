@@ -210,3 +210,17 @@ def test_tilt_plus_minus_half_equivalent():
     a = NearField(x, bm).dense()
     b = NearField(x, bp).dense()
     assert np.allclose(a, b, atol=1e-13 * np.abs(a).max())
+
+
+def test_closed_form_pair_kernel_matches_tensor_forms():
+    """The assembly kernel (closed-form packed tensors) equals the explicit §6 tensor forms."""
+    from fsd.kernels.lubrication import BASIS, pair_resistance_fast
+
+    rng = np.random.default_rng(8)
+    for _ in range(20):
+        d = rng.normal(size=3)
+        d /= np.linalg.norm(d)
+        sc = rng.normal(size=22)
+        out = np.empty((22, 22))
+        pair_resistance_fast(d, sc, BASIS, out)
+        assert np.allclose(out, pair_resistance(d, sc[:11], sc[11:]), rtol=0, atol=1e-14)

@@ -278,3 +278,92 @@ def lubrication_scalars(s, h_min, r_lub, t_knots, coef, sing, below, below_sing,
     if xi < h_min:
         xi = h_min
     eval_scalars(xi, t_knots, coef, sing, below, below_sing, out)
+
+
+@njit(cache=True)
+def pair_resistance_fast(d, sc, B, out):
+    """Same as ``pair_resistance_kernel`` (sc = 22 scalars: 11 then 12), in closed form.
+
+    With b_p = B_p·d and π_p = B_p : dd (B_p the packing basis, orthonormal and
+    traceless), the packed tensor forms of §6 reduce to
+    G: X^G π_p d_k + Y^G (2 b_pk − 2 π_p d_k);  H: −2 Y^H (b_p × d)_k;
+    M: (3/2) X^M π_p π_q + Y^M (2 b_p·b_q − 2 π_p π_q)
+    + Z^M (δ_pq + ½ π_p π_q − 2 b_p·b_q).
+    B and G are odd in d, A, C, H and M even: the (2, ·) blocks use −d.
+    """
+    bd = np.empty((5, 3))
+    pdd = np.empty(5)
+    for p in range(5):
+        acc = 0.0
+        for i in range(3):
+            v = 0.0
+            for j in range(3):
+                v += B[p, i, j] * d[j]
+            bd[p, i] = v
+            acc += v * d[i]
+        pdd[p] = acc
+    ed = np.empty((3, 3))
+    ed[0, 0] = 0.0
+    ed[1, 1] = 0.0
+    ed[2, 2] = 0.0
+    ed[0, 1] = d[2]
+    ed[1, 0] = -d[2]
+    ed[0, 2] = -d[1]
+    ed[2, 0] = d[1]
+    ed[1, 2] = d[0]
+    ed[2, 1] = -d[0]
+    hY = np.empty((5, 3))
+    for p in range(5):
+        hY[p, 0] = -2.0 * (bd[p, 1] * d[2] - bd[p, 2] * d[1])
+        hY[p, 1] = -2.0 * (bd[p, 2] * d[0] - bd[p, 0] * d[2])
+        hY[p, 2] = -2.0 * (bd[p, 0] * d[1] - bd[p, 1] * d[0])
+    bb = np.empty((5, 5))
+    for p in range(5):
+        for q in range(5):
+            bb[p, q] = bd[p, 0] * bd[q, 0] + bd[p, 1] * bd[q, 1] + bd[p, 2] * bd[q, 2]
+    for alpha in range(2):
+        sign = 1.0 if alpha == 0 else -1.0
+        ro = 11 * alpha
+        for beta in range(2):
+            co = 11 * beta
+            o = 0 if alpha == beta else 11
+            XA = sc[o]
+            YA = sc[o + 1]
+            YB = sc[o + 2] * (2.0 / 3.0) * sign
+            XC = sc[o + 3] * (4.0 / 3.0)
+            YC = sc[o + 4] * (4.0 / 3.0)
+            XG = sc[o + 5] * (2.0 / 3.0) * sign
+            YG = sc[o + 6] * (2.0 / 3.0) * sign
+            YH = sc[o + 7] * (4.0 / 3.0)
+            XM = sc[o + 8] * (10.0 / 9.0)
+            YM = sc[o + 9] * (10.0 / 9.0)
+            ZM = sc[o + 10] * (10.0 / 9.0)
+            for i in range(3):
+                for j in range(3):
+                    pij = d[i] * d[j]
+                    dij = 1.0 if i == j else 0.0
+                    out[ro + i, co + j] = XA * pij + YA * (dij - pij)
+                    out[ro + 3 + i, co + 3 + j] = XC * pij + YC * (dij - pij)
+                    out[ro + 3 + i, co + j] = YB * ed[i, j]
+            for p in range(5):
+                for k in range(3):
+                    out[ro + 6 + p, co + k] = XG * pdd[p] * d[k] + YG * (
+                        2.0 * bd[p, k] - 2.0 * pdd[p] * d[k]
+                    )
+                    out[ro + 6 + p, co + 3 + k] = YH * hY[p, k]
+                for q in range(5):
+                    pp = pdd[p] * pdd[q]
+                    m = 1.5 * XM * pp + YM * (2.0 * bb[p, q] - 2.0 * pp)
+                    m += ZM * ((1.0 if p == q else 0.0) + 0.5 * pp - 2.0 * bb[p, q])
+                    out[ro + 6 + p, co + 6 + q] = m
+    # upper-right of (α, β) = transpose of the lower-left of (β, α)
+    for alpha in range(2):
+        ro = 11 * alpha
+        for beta in range(2):
+            co = 11 * beta
+            for i in range(3):
+                for j in range(3):
+                    out[ro + i, co + 3 + j] = out[co + 3 + j, ro + i]
+                for q in range(5):
+                    out[ro + i, co + 6 + q] = out[co + 6 + q, ro + i]
+                    out[ro + 3 + i, co + 6 + q] = out[co + 6 + q, ro + 3 + i]

@@ -64,7 +64,7 @@ def _fill_blocks(
         for k in range(3):
             du[k] = d[p, k] / s
         _lub.lubrication_scalars(s, h_min, r_lub, t_knots, coef, sing, below, below_sing, sc)
-        _lub.pair_resistance_kernel(du, sc[:11], sc[11:], B, eps, blk)
+        _lub.pair_resistance_fast(du, sc, B, blk)
         for part in range(4):
             if part == 0:
                 q, ro, co = pos_ii[p], 0, 0

@@ -1,0 +1,95 @@
+"""Benchmark: assembly and apply time of the sparse lubrication operator (a report, not a test).
+
+Usage: python bench/bench_nearfield.py [--repeat R] [--out results/bench/nearfield.csv]
+
+Positions: ``fsd.runs.packing.random_packing`` at phi = 0.45 (cubic box).
+Assembly = ``NearField(positions, box)`` (pair list, 22×22 blocks, four BSR
+matrices); the pair-list part is also timed alone.  Apply = (V, E) ↦ (F, S)
+with scipy BSR products and with the numba matrix-free block product.  The
+first call of each kind compiles (or loads) numba kernels and is not counted;
+the median of ``--repeat`` runs is reported.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from fsd.operators.nearfield import NearField
+from fsd.runs.packing import random_packing
+
+POINTS = [(1024, 0.45), (8192, 0.45)]
+
+
+def _median_time(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return float(np.median(times))
+
+
+def main() -> None:
+    root = Path(__file__).resolve().parents[1]
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3, help="runs per measurement (median)")
+    ap.add_argument("--out", type=Path, default=root / "results" / "bench" / "nearfield.csv")
+    args = ap.parse_args()
+
+    rows = []
+    for N, phi in POINTS:
+        t = time.perf_counter()
+        x, _, box = random_packing(N, phi, seed=1)
+        t_pack = time.perf_counter() - t
+        NearField(x[:64], box)  # warm-up: compile or load the kernels
+        assemble = _median_time(lambda x=x, box=box: NearField(x, box), args.repeat)
+        pairs = _median_time(lambda x=x, box=box: box.pairs(x, 4.0), args.repeat)
+        nf = NearField(x, box)
+        rng = np.random.default_rng(0)
+        V, E = rng.normal(size=6 * N), rng.normal(size=5 * N)
+        nf.apply_matrix_free(V, E)
+        bsr = _median_time(lambda nf=nf, V=V, E=E: nf.apply(V, E), 5 * args.repeat)
+        free = _median_time(lambda nf=nf, V=V, E=E: nf.apply_matrix_free(V, E), 5 * args.repeat)
+        close = _median_time(lambda nf=nf: nf.close_R_FU(), args.repeat)
+        nnz = sum(m.nnz for m in (nf.R_FU, nf.R_FE, nf.R_SU, nf.R_SE))
+        rows.append(
+            {
+                "N": N,
+                "phi": phi,
+                "r_lub": nf.r_lub,
+                "h_min": nf.h_min,
+                "pair_images": len(nf.pairs),
+                "pairs_per_particle": round(2 * len(nf.pairs) / N, 2),
+                "nnz": nnz,
+                "memory_MB": round(8 * nnz / 1e6, 1),
+                "packing_s": round(t_pack, 3),
+                "pairlist_s": round(pairs, 4),
+                "assembly_s": round(assemble, 4),
+                "close_R_FU_s": round(close, 4),
+                "apply_bsr_s": round(bsr, 5),
+                "apply_matrix_free_s": round(free, 5),
+                "numba_threads": numba.get_num_threads(),
+            }
+        )
+        print(rows[-1], flush=True)
+
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    with args.out.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    keys = list(rows[0])
+    width = max(len(k) for k in keys)
+    print(f"\nnear-field lubrication operator -> {args.out}")
+    for k in keys:
+        print(f"{k:<{width}}  " + "  ".join(f"{str(r[k]):>12}" for r in rows))
+
+
+if __name__ == "__main__":
+    main()
