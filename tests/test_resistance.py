@@ -142,15 +142,16 @@ def test_leave_one_out_report():
             assert v["max_abs"] < 1e-2
 
 
-@pytest.mark.parametrize("s", [2.0 + 1e-6, 2.00003, 2.0007, 2.003, 2.015, 2.07, 2.35, 3.05, 4.5])
-def test_exact_two_body_resistance_spd(s):
-    e = R.resistance_scalars(np.array([s]))["exact"]
-    sc = np.array([e[k][0] for k in R.NAMES])
+def test_exact_two_body_resistance_spd():
+    """R2B is symmetric positive definite on (2, 4.5], between table points too."""
+    s_all = np.r_[2.0 + np.geomspace(1e-7, 2.5, 120), R.load_tables()[0]]
+    e = _stack(R.resistance_scalars(s_all)["exact"])
     d = np.array([0.6, 0.0, -0.8])
-    R2B = pair_resistance(d, sc[:11], sc[11:])
-    assert np.allclose(R2B, R2B.T, rtol=0, atol=1e-12 * np.abs(R2B).max())
-    w = np.linalg.eigvalsh(R2B)
-    assert w.min() > 0, (s, w.min())
+    for s, sc in zip(s_all, e):
+        R2B = pair_resistance(d, sc[:11], sc[11:])
+        assert np.allclose(R2B, R2B.T, rtol=0, atol=1e-12 * np.abs(R2B).max())
+        w = np.linalg.eigvalsh(R2B)
+        assert w.min() > 0, (s, w.min())
 
 
 def test_exact_matches_far_field_pair_at_large_s():

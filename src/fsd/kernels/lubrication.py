@@ -367,3 +367,13 @@ def pair_resistance_fast(d, sc, B, out):
                 for q in range(5):
                     out[ro + i, co + 6 + q] = out[co + 6 + q, ro + i]
                     out[ro + 3 + i, co + 6 + q] = out[co + 6 + q, ro + 3 + i]
+
+
+@njit(cache=True)
+def eval_scalars_many(xi, t_knots, coef, sing, below, below_sing, out):
+    """``eval_scalars`` for every gap in xi (m,) into out (m, 22)."""
+    buf = np.empty(22)
+    for m in range(xi.shape[0]):
+        eval_scalars(xi[m], t_knots, coef, sing, below, below_sing, buf)
+        for q in range(22):
+            out[m, q] = buf[q]

@@ -221,13 +221,10 @@ def interpolants():
 
 def _evaluate(interp: ScalarInterpolant, xi) -> np.ndarray:
     xi = np.asarray(xi, dtype=np.float64)
-    out = np.empty(xi.shape + (22,))
-    buf = np.empty(22)
-    args = interp.args()
-    for idx, x in np.ndenumerate(xi):
-        _lub.eval_scalars(float(x), *args, buf)
-        out[idx] = buf
-    return out
+    flat = np.ascontiguousarray(xi.reshape(-1))
+    out = np.empty((flat.shape[0], 22))
+    _lub.eval_scalars_many(flat, *interp.args(), out)
+    return out.reshape(xi.shape + (22,))
 
 
 def _as_dict(arr):
