@@ -203,7 +203,7 @@ class RealSpaceTable:
 
     def __init__(self, xi, rmax, h=None):
         self.xi = float(xi)
-        self.h = float(h) if h is not None else 0.01 / self.xi
+        self.h = float(h) if h is not None else 0.005 / self.xi
         n = int(math.ceil(rmax / self.h)) + 2
         self.rmax = (n - 1) * self.h
         r = np.arange(n) * self.h
@@ -305,7 +305,7 @@ def _pair_apply(x, fn, F, D, U, G, sgn):
         Dx[a] = D[a, 0] * x0 + D[a, 1] * x1 + D[a, 2] * x2
     xDx = x0 * Dx[0] + x1 * Dx[1] + x2 * Dx[2]
     a_1, b_1 = fn[0], fn[1]
-    a_2, b_2, a1_2, b1_2 = fn[2], fn[3], fn[4], fn[5]
+    b_2, a1_2, b1_2 = fn[3], fn[4], fn[5]  # fn[2] (α of w2) is not needed
     b_3, a1_3, b1_3, a2_3, b2_3 = fn[6], fn[7], fn[8], fn[9], fn[10]
     for b in range(3):
         U[b] += a_1 * F[b] + b_1 * xs[b] * xF - (a1_2 * xD[b] + b1_2 * xs[b] * xDx + b_2 * Dx[b])

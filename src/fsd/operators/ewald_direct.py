@@ -20,7 +20,7 @@ import numpy as np
 
 from .. import tensors
 from ..kernels import ewald_real as er
-from .farfield import real_space_table
+from .farfield import real_space_cutoff, real_space_table
 
 
 def _kvectors(box, kcut):
@@ -68,7 +68,7 @@ class DirectEwald:
     [F, L, S(5)] (``fsd.tensors`` packing), i.e. index 11 p + c.
     """
 
-    def __init__(self, positions, box, *, xi=None, tol=1e-13, chunk=256):
+    def __init__(self, positions, box, *, xi=None, tol=1e-11, chunk=256):
         x = np.ascontiguousarray(np.atleast_2d(np.asarray(positions, dtype=np.float64)))
         n = x.shape[0]
         self.box = box
@@ -77,7 +77,7 @@ class DirectEwald:
             xi = float(np.clip(4.5 / float(np.min(box.widths)), 0.05, 2.0))
         self.xi = float(xi)
         lt = -math.log(tol)
-        self.r_cut = math.sqrt(lt) / self.xi
+        self.r_cut = real_space_cutoff(self.xi, tol)
         self.k_cut = 2.0 * self.xi * math.sqrt(lt + 5.0)
         M = np.zeros((n, 11, n, 11))
         # real space

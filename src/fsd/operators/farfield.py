@@ -60,7 +60,8 @@ def real_space_cutoff(xi: float, tol: float) -> float:
             abs(fn[5]) * ri**3, abs(fn[6]) * ri, abs(fn[7]), abs(fn[8]) * ri * ri,
             abs(fn[9]) * ri * ri, abs(fn[10]) * ri**4,
         )  # fmt: skip
-    above = np.nonzero(mags > 0.5 * tol)[0]
+    # the table is accurate to ~1e-12 absolute: no cutoff can resolve less
+    above = np.nonzero(mags > max(0.5 * tol, 1e-12))[0]
     if above.size == 0:
         return float(r[0])
     if above[-1] == r.size - 1:
