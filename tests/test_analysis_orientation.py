@@ -84,8 +84,17 @@ def test_uniform_distribution_is_one_and_normalised(rng):
     P = res["P"]
     # ∫ P dΩ = 4π (uniform = 1)
     assert np.sum(P) * grid.solid_angle == pytest.approx(4 * np.pi)
+    # block errors (8 blocks): z follows Student's t with 7 d.o.f., variance 7/5
     z = (P - 1) / res["P_stderr"]
-    assert np.all(np.abs(z) < 5) and abs(np.mean(z)) < 0.5
+    assert 0.7 < np.mean(z**2) < 3.0
+    assert abs(np.mean(z)) < 0.5 and np.max(np.abs(z)) < 10
+    # the block errors agree with the counting error of m independent axes, each
+    # giving half a count at ±p: var(P) = nb² q(1 − 2q)/(2m), q = 1/nb
+    m = nf * N
+    nb = grid.n_lat * grid.n_lon
+    counting = nb * np.sqrt((1 / nb) * (1 - 2 / nb) / (2 * m))
+    assert np.median(res["P_stderr"]) == pytest.approx(counting, rel=0.25)
+    assert np.std(P[: grid.n_lat // 2]) == pytest.approx(counting, rel=0.25)
     # apolar: P(p) = P(−p), i.e. the map is symmetric under (λ, β) → (λ + π, −β)
     np.testing.assert_allclose(P, np.roll(P[::-1, :], grid.n_lon // 2, axis=1))
 

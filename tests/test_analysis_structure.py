@@ -180,3 +180,22 @@ def test_structure_observables_from_dataset(rng):
     assert acc.frames == nf
     g = acc.rdf()
     assert np.sum(g["g"] * g["r"] ** 2) / np.sum(g["r"] ** 2) == pytest.approx(1.0, abs=0.1)
+
+
+def test_block_errors_of_ideal_gas_match_counting_errors(rng):
+    N, L, nf = 120, 8.0, 48
+    xu = rng.uniform(0, L, (nf, N, 3))
+    ds = trajectory_dataset(
+        box_L=(L, L, L), frame_time=np.arange(nf) * 1.0, unwrapped_position=xu, shear_rate=0.2
+    )
+    acc = structure_observables(ds, t0=0.0, dr=0.25, n_blocks=8)
+    assert len(acc.blocks) == 8 and acc.frames == nf
+    g = acc.rdf()
+    # counting (Poisson) error of independent frames, computed from the summed histogram
+    e = acc.edges
+    shell = 4 * np.pi / 3 * (e[1:] ** 3 - e[:-1] ** 3)
+    poisson = 2 * np.sqrt(acc.h_r / 2) / (nf * N * (N - 1) / L**3 * shell)
+    ok = g["r"] > 1.5
+    assert np.median(g["g_stderr"][ok] / poisson[ok]) == pytest.approx(1.0, rel=0.25)
+    z = (g["g"][ok] - 1) / g["g_stderr"][ok]
+    assert np.mean(z**2) < 3.0

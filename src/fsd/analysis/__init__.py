@@ -6,6 +6,7 @@ Every function takes an xarray Dataset in the trajectory-file format (see
 """
 
 from ._common import run_steady_state
+from .checks import check_run
 from .dynamics import (
     diffusivities,
     fit_shear_diffusivities,
@@ -63,6 +64,7 @@ from .theory import (
 )
 
 __all__ = [
+    "check_run",
     "abp_swim_diffusivity",
     "add_rest_normalisation",
     "block_average",

@@ -92,3 +92,21 @@ def frame_values(ds, name: str, f: int) -> np.ndarray:
 
 def average(x) -> BlockAverage:
     return block_average(np.asarray(x, dtype=np.float64))
+
+
+def iter_frames(ds, names, frames, chunk: int = 64):
+    """Yield (frame index, {name: array}) over ``frames``, reading ``chunk`` frames at a time.
+
+    Only one chunk of each variable is in memory at once (lazy datasets read
+    from disk chunk by chunk).
+    """
+    frames = np.asarray(frames, dtype=np.int64)
+    for k in range(0, frames.size, chunk):
+        sel = frames[k : k + chunk]
+        if sel.size > 1 and np.all(np.diff(sel) == 1):
+            idx = slice(int(sel[0]), int(sel[-1]) + 1)
+        else:
+            idx = sel
+        block = {n: np.asarray(ds[n].isel(frame=idx).values, dtype=np.float64) for n in names}
+        for m, f in enumerate(sel):
+            yield int(f), {n: block[n][m] for n in names}

@@ -65,8 +65,8 @@ def orientation_series(ds, frames=None) -> dict[str, np.ndarray]:
     if frames is None:
         frames = np.arange(ds.sizes["frame"])
     out = {k: np.empty(len(frames)) for k in ("pxpy", "polar", "nematic")}
-    for k, f in enumerate(frames):
-        for name, v in order_parameters(C.frame_values(ds, "orientation", f)).items():
+    for k, (_, fr) in enumerate(C.iter_frames(ds, ("orientation",), frames)):
+        for name, v in order_parameters(fr["orientation"]).items():
             out[name][k] = v
     out["time"] = C.frame_times(ds)[np.asarray(frames, dtype=np.int64)]
     return out
@@ -167,31 +167,48 @@ def sphere_histogram(v, grid: SphereGrid, *, apolar: bool = True) -> np.ndarray:
 
 
 def orientation_distribution(
-    ds, t0: float | None = None, grid: SphereGrid | None = None
+    ds, t0: float | None = None, grid: SphereGrid | None = None, n_blocks: int = 8
 ) -> dict[str, np.ndarray]:
     """P(p) (paper eq:P(p)) over the steady frames on an equal-area grid.
 
     Returns ``P`` (n_lat, n_lon), normalised so that a uniform density is 1,
-    ``P_stderr`` (binomial counting error, an underestimate when frames are
-    correlated), the grid centres ``lon``, ``lat`` (radians, map
-    orientation), and ``count`` the number of orientations used.
+    ``P_stderr`` (scatter of ``n_blocks`` contiguous frame blocks over
+    √n_blocks; counting error of independent axes if fewer than 2 frames), the grid
+    centres ``lon``, ``lat`` (radians, map orientation), and ``count`` the
+    number of orientations used.
     """
     grid = grid or sphere_grid()
     frames = C.frames_after(ds, t0)
-    h = np.zeros((grid.n_lat, grid.n_lon))
-    m = 0
-    for f in frames:
-        p = C.frame_values(ds, "orientation", f)
-        h += sphere_histogram(p, grid, apolar=True)
-        m += p.shape[0]
-    return density_from_counts(h, m, grid) | {"count": np.array(m)}
+    k = max(1, min(int(n_blocks), frames.size))
+    hs, ms = [], []
+    for part in np.array_split(frames, k):
+        h = np.zeros((grid.n_lat, grid.n_lon))
+        m = 0
+        for _, fr in C.iter_frames(ds, ("orientation",), part):
+            h += sphere_histogram(fr["orientation"], grid, apolar=True)
+            m += fr["orientation"].shape[0]
+        hs.append(h)
+        ms.append(m)
+    m = int(sum(ms))
+    out = density_from_counts(np.sum(hs, axis=0), m, grid)
+    if len(hs) >= 2:
+        per = np.array([density_from_counts(h, mb, grid)["P"] for h, mb in zip(hs, ms)])
+        out["P_stderr"] = np.std(per, axis=0, ddof=1) / np.sqrt(len(hs))
+    return out | {"count": np.array(m)}
 
 
-def density_from_counts(h, m: int, grid: SphereGrid) -> dict[str, np.ndarray]:
-    """Normalise sphere-bin counts of m vectors to a density with uniform = 1."""
+def density_from_counts(h, m: int, grid: SphereGrid, independent=None) -> dict[str, np.ndarray]:
+    """Normalise apolar sphere-bin counts of m vectors to a density with uniform = 1.
+
+    ``h`` holds half a count at v and half at −v per vector.  The counting
+    error treats the ``independent`` axes (default m) as independent draws: a
+    bin of probability q then has var(h/m) = q(1 − 2q)/(2·independent).
+    """
     nb = grid.n_lat * grid.n_lon
-    frac = h / max(m, 1)
+    m = max(int(m), 1)
+    M = m if independent is None else max(float(independent), 1.0)
+    frac = h / m
     P = frac * nb
-    err = np.sqrt(np.maximum(frac * (1 - frac), 0.0) / max(m, 1)) * nb
+    err = np.sqrt(np.maximum(frac * (1 - 2 * frac), 0.0) / (2 * M)) * nb
     lon, lat = np.meshgrid(grid.lon, grid.lat)
     return {"P": P, "P_stderr": err, "lon": lon, "lat": lat}

@@ -96,10 +96,11 @@ def rest_dissipation(ds, t0: float | None = None) -> dict[str, Estimate]:
     out = {"Phi0": obs["Phi_int"], "Pi0": obs["Pi"]}
     frames = C.frames_after(ds, t0)
     ph, pi = np.empty(frames.size), np.empty(frames.size)
-    for k, f in enumerate(frames):
-        es = squirmer_strain(C.frame_values(ds, "orientation", f), B2)
-        sh = from_pairs(C.frame_values(ds, "stresslet_hydro", f))
-        si = from_pairs(C.frame_values(ds, "stresslet_inter", f))
+    names = ("orientation", "stresslet_hydro", "stresslet_inter")
+    for k, (_, fr) in enumerate(C.iter_frames(ds, names, frames)):
+        es = squirmer_strain(fr["orientation"], B2)
+        sh = from_pairs(fr["stresslet_hydro"])
+        si = from_pairs(fr["stresslet_inter"])
         ph[k] = np.einsum("pij,pij->", sh, es) / V
         pi[k] = np.einsum("pij,pij->", si, es) / V
     if iso > 0:

@@ -74,6 +74,35 @@ class StructureAccumulator:
         self.h_rt = np.zeros((self.edges.size - 1, self.theta_edges.size - 1))
         self.h_dir = np.zeros((self.grid.n_lat, self.grid.n_lon))
         self.n_contact = 0
+        self.blocks: list[StructureAccumulator] = []
+
+    def _empty_like(self) -> StructureAccumulator:
+        new = object.__new__(StructureAccumulator)
+        new.__dict__.update(self.__dict__)
+        for k in ("h_r", "h_mu", "h_rt", "h_dir"):
+            setattr(new, k, np.zeros_like(getattr(self, k)))
+        new.frames, new.n_contact, new.blocks = 0, 0, []
+        return new
+
+    @classmethod
+    def combine(cls, blocks) -> StructureAccumulator:
+        """Sum of accumulators of separate frame blocks; errors then come from their scatter."""
+        blocks = list(blocks)
+        tot = blocks[0]._empty_like()
+        for b in blocks:
+            tot.frames += b.frames
+            tot.n_contact += b.n_contact
+            for k in ("h_r", "h_mu", "h_rt", "h_dir"):
+                getattr(tot, k)[...] += getattr(b, k)
+        tot.blocks = [b for b in blocks if b.frames > 0]
+        return tot
+
+    def _block_stderr(self, method, key):
+        """Standard error of a result from the scatter of the frame blocks (None if < 2)."""
+        if len(self.blocks) < 2:
+            return None
+        vals = np.array([getattr(b, method)()[key] for b in self.blocks])
+        return np.std(vals, axis=0, ddof=1) / np.sqrt(len(self.blocks))
 
     def add(self, x, box: Box, p=None) -> None:
         """Add one frame: positions x (N, 3), its box, orientations p (N, 3) or None."""
@@ -114,6 +143,9 @@ class StructureAccumulator:
         # counts come in pairs (i→j, j→i), so the Poisson error is on h/2
         err = np.sqrt(self.h_r / 2.0) * 2.0 / norm
         per_particle = self.h_r / max(self.frames * self.N, 1)
+        blk = self._block_stderr("rdf", "g")
+        if blk is not None:
+            err = blk
         return {"r": 0.5 * (e[1:] + e[:-1]), "g": g, "g_stderr": err, "neighbours": per_particle}
 
     def shear_plane(self) -> dict[str, np.ndarray]:
@@ -122,7 +154,15 @@ class StructureAccumulator:
         vol = (e[1:, None] ** 3 - e[:-1, None] ** 3) / 3.0 * np.diff(t)[None, :]
         vol = vol * 2.0 * math.sin(self.psi0)
         g = self.h_rt / (self._norm() * vol)
-        return {"r": 0.5 * (e[1:] + e[:-1]), "theta": 0.5 * (t[1:] + t[:-1]), "g": g}
+        err = self._block_stderr("shear_plane", "g")
+        if err is None:
+            err = np.sqrt(self.h_rt / 2.0) * 2.0 / (self._norm() * vol)
+        return {
+            "r": 0.5 * (e[1:] + e[:-1]),
+            "theta": 0.5 * (t[1:] + t[:-1]),
+            "g": g,
+            "g_stderr": err,
+        }
 
     def contact_orientation(self) -> dict[str, np.ndarray]:
         """Density of p·r̂ over the contact shell, uniform = 1."""
@@ -131,32 +171,54 @@ class StructureAccumulator:
         dens = self.h_mu / max(n, 1) / w * 2.0
         err = np.sqrt(self.h_mu) / max(n, 1) / w * 2.0
         mu = 0.5 * (self.mu_edges[1:] + self.mu_edges[:-1])
+        blk = self._block_stderr("contact_orientation", "density")
+        if blk is not None:
+            err = blk
         return {"mu": mu, "density": dens, "density_stderr": err, "count": np.array(n)}
 
     def contact_directions(self) -> dict[str, np.ndarray]:
         """Neighbour-direction density P(r̂) of the contact shell (uniform = 1)."""
-        return density_from_counts(self.h_dir, self.n_contact, self.grid) | {
-            "count": np.array(self.n_contact)
-        }
+        # n_contact counts both orders of each pair: n_contact/2 independent axes
+        out = density_from_counts(self.h_dir, self.n_contact, self.grid, self.n_contact / 2)
+        blk = self._block_stderr("contact_directions", "P")
+        if blk is not None:
+            out["P_stderr"] = blk
+        return out | {"count": np.array(self.n_contact)}
 
 
 def structure_observables(
-    ds, t0: float | None = None, *, stride: int = 1, r_max: float | None = None, **kwargs
+    ds,
+    t0: float | None = None,
+    *,
+    stride: int = 1,
+    r_max: float | None = None,
+    n_blocks: int = 8,
+    **kwargs,
 ) -> StructureAccumulator:
     """Accumulate g(r), p·r̂, g(r, θ) and P(r̂) over the steady frames of a run.
 
     ``stride`` uses every stride-th steady frame; ``r_max`` defaults to
-    min(8, half the smallest face width).  Further keywords go to
+    min(8, half the smallest box side).  The frames are split into
+    ``n_blocks`` contiguous blocks; the standard errors of every result are the
+    scatter of the block results over √n_blocks (with fewer than 2 blocks,
+    counting errors that ignore correlations).  Further keywords go to
     :class:`StructureAccumulator`.  Read the results with its methods.
     """
     L = C.box_lengths(ds)
     if r_max is None:
         r_max = min(8.0, 0.5 * float(np.min(L)) * 0.999)
     frames = C.frames_after(ds, t0)[:: max(1, int(stride))]
-    acc = StructureAccumulator(C.n_particles(ds), C.volume(ds), r_max=r_max, **kwargs)
+    tilts = np.asarray(ds["tilt"].values, dtype=np.float64)
+    N, V = C.n_particles(ds), C.volume(ds)
     has_p = "orientation" in ds
-    for f in frames:
-        box = Box(L, float(ds["tilt"].values[f]))
-        p = C.frame_values(ds, "orientation", f) if has_p else None
-        acc.add(C.frame_values(ds, "position", f), box, p)
-    return acc
+    names = ("position", "orientation") if has_p else ("position",)
+    k = max(1, min(int(n_blocks), frames.size))
+    blocks = []
+    for part in np.array_split(frames, k):
+        acc = StructureAccumulator(N, V, r_max=r_max, **kwargs)
+        for f, fr in C.iter_frames(ds, names, part):
+            acc.add(fr["position"], Box(L, float(tilts[f])), fr.get("orientation"))
+        blocks.append(acc)
+    if not blocks:
+        return StructureAccumulator(N, V, r_max=r_max, **kwargs)
+    return StructureAccumulator.combine(blocks)
