@@ -23,8 +23,11 @@ def map_grid(panels, col_titles, row_titles, title_cb, pdf, png):
     """panels[row][col] = DataFrame or None. Common colour scale, one colourbar."""
     nr, nc = len(panels), len(panels[0]) if panels else 1
     fig, axes = S.figure(
-        max(nr, 1), max(nc, 1), size=(2.3 * max(nc, 1) + 0.6, 1.3 * max(nr, 1) + 0.5),
-        subplot_kw={"projection": "mollweide"}, squeeze=False,
+        max(nr, 1),
+        max(nc, 1),
+        size=(2.3 * max(nc, 1) + 0.6, 1.3 * max(nr, 1) + 0.5),
+        subplot_kw={"projection": "mollweide"},
+        squeeze=False,
     )
     vals = [p["P"].to_numpy() for row in panels for p in row if p is not None and len(p)]
     vmax = max((np.nanmax(v) for v in vals), default=1.0)
@@ -39,8 +42,15 @@ def map_grid(panels, col_titles, row_titles, title_cb, pdf, png):
             if i == 0:
                 ax.set_title(col_titles[j])
             if j == 0:
-                ax.text(-0.08, 0.5, row_titles[i], transform=ax.transAxes, rotation=90,
-                        ha="right", va="center")
+                ax.text(
+                    -0.08,
+                    0.5,
+                    row_titles[i],
+                    transform=ax.transAxes,
+                    rotation=90,
+                    ha="right",
+                    va="center",
+                )
     if mesh is not None:
         fig.colorbar(mesh, ax=axes, shrink=0.7, label=title_cb)
     S.save(fig, pdf, png)

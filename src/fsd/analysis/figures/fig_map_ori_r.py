@@ -5,8 +5,8 @@ from __future__ import annotations
 import pandas as pd
 
 from ..figures.data import ell_p
-from .fig_map_ori import _pick
 from ._maps import map_grid
+from .fig_map_ori import _pick
 
 
 def fig_map_ori_r(contact_directions, pdf=None, png=None):
