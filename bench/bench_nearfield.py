@@ -2,6 +2,10 @@
 
 Usage: python bench/bench_nearfield.py [--repeat R] [--out results/bench/nearfield.csv]
 
+It also writes ``nearfield_scalars.csv`` next to it: the leave-one-out
+interpolation error of every resistance function (exact and lubrication-only)
+and the measured jump of each lubrication function at the cutoff r_lub = 4.
+
 Positions: ``fsd.runs.packing.random_packing`` at phi = 0.45 (cubic box).
 Assembly = ``NearField(positions, box)`` (pair list, 22×22 blocks, four BSR
 matrices); the pair-list part is also timed alone.  Apply = (V, E) ↦ (F, S)
@@ -20,6 +24,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from fsd.operators import resistance as res
 from fsd.operators.nearfield import NearField
 from fsd.runs.packing import random_packing
 
@@ -89,6 +94,39 @@ def main() -> None:
     print(f"\nnear-field lubrication operator -> {args.out}")
     for k in keys:
         print(f"{k:<{width}}  " + "  ".join(f"{str(r[k]):>12}" for r in rows))
+    scalar_report(args.out.with_name(args.out.stem + "_scalars.csv"))
+
+
+def scalar_report(out: Path) -> None:
+    """Leave-one-out errors and the cutoff jump, one row per function."""
+    loo_e = res.leave_one_out_errors("exact")
+    loo_l = res.leave_one_out_errors("lubrication")
+    jump = res.cutoff_jump(res.R_LUB, res.H_MIN)
+    rows = []
+    for k in res.KEYS:
+        rows.append(
+            {
+                "function": k,
+                "loo_exact_max_abs": f"{loo_e[k]['max_abs']:.2e}",
+                "loo_exact_max_rel": f"{loo_e[k]['max_rel']:.2e}",
+                "loo_exact_s_at_max_rel": loo_e[k]["s_at_max_rel"],
+                "loo_exact_abs_s_ge_2.2": f"{loo_e[k]['max_abs_smooth']:.2e}",
+                "loo_lub_max_abs": f"{loo_l[k]['max_abs']:.2e}",
+                "loo_lub_max_rel": f"{loo_l[k]['max_rel']:.2e}",
+                "loo_lub_s_at_max_rel": loo_l[k]["s_at_max_rel"],
+                "loo_lub_abs_s_ge_2.2": f"{loo_l[k]['max_abs_smooth']:.2e}",
+                "jump_at_r_lub": f"{jump[k]:.3e}",
+            }
+        )
+    with out.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    print(f"\nresistance functions: leave-one-out error and jump at r_lub = {res.R_LUB} -> {out}")
+    keys = list(rows[0])
+    print("  ".join(f"{k:>12}" for k in keys))
+    for r in rows:
+        print("  ".join(f"{str(r[k]):>12}" for k in keys))
 
 
 if __name__ == "__main__":

@@ -264,11 +264,29 @@ def eval_scalars(xi, t_knots, coef, sing, below, below_sing, out):
 
 
 @njit(cache=True)
-def lubrication_scalars(s, h_min, r_lub, t_knots, coef, sing, below, below_sing, out):
-    """Lubrication-only scalars at centre distance s into out (22,).
+def eval_uniform_cubic(x, x0, hx, coef, out):
+    """Piecewise cubic on the uniform knots x0 + k hx: out (22,) at x (clamped to the range)."""
+    m = coef.shape[1]
+    k = int((x - x0) / hx)
+    if k < 0:
+        k = 0
+    if k > m - 1:
+        k = m - 1
+    dt = x - (x0 + k * hx)
+    for q in range(22):
+        out[q] = ((coef[0, k, q] * dt + coef[1, k, q]) * dt + coef[2, k, q]) * dt + coef[3, k, q]
 
-    Zero for s ≥ r_lub; evaluated at the gap max(s − 2, h_min) otherwise.
-    Order: the 11 "11" functions, then the 11 "12" functions.
+
+@njit(cache=True)
+def lubrication_scalars(
+    s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, out
+):
+    """Lubrication-only scalars R2B − R2B∞ at centre distance s into out (22,).
+
+    Zero for s ≥ r_lub; otherwise both parts are evaluated at the gap
+    max(s − 2, h_min): R2B from ``eval_scalars`` and R2B∞ from a cubic
+    spline on the uniform knots s0 + k hs (``coef_rinf``).  Order: the 11
+    "11" functions, then the 11 "12" functions.
     """
     if s >= r_lub:
         for q in range(22):
@@ -278,6 +296,24 @@ def lubrication_scalars(s, h_min, r_lub, t_knots, coef, sing, below, below_sing,
     if xi < h_min:
         xi = h_min
     eval_scalars(xi, t_knots, coef, sing, below, below_sing, out)
+    buf = np.empty(22)
+    eval_uniform_cubic(2.0 + xi, s0, hs, coef_rinf, buf)
+    for q in range(22):
+        out[q] -= buf[q]
+
+
+@njit(cache=True)
+def lubrication_scalars_many(
+    s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, out
+):
+    """``lubrication_scalars`` for every s (m,) into out (m, 22)."""
+    buf = np.empty(22)
+    for m in range(s.shape[0]):
+        lubrication_scalars(
+            s[m], h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, buf
+        )
+        for q in range(22):
+            out[m, q] = buf[q]
 
 
 @njit(cache=True)

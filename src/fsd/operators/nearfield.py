@@ -47,6 +47,9 @@ def _fill_blocks(
     sing,
     below,
     below_sing,
+    s0,
+    hs,
+    coef_rinf,
     B,
     eps,
     dFU,
@@ -63,7 +66,9 @@ def _fill_blocks(
         s = r[p]
         for k in range(3):
             du[k] = d[p, k] / s
-        _lub.lubrication_scalars(s, h_min, r_lub, t_knots, coef, sing, below, below_sing, sc)
+        _lub.lubrication_scalars(
+            s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, sc
+        )
         _lub.pair_resistance_fast(du, sc, B, blk)
         for part in range(4):
             if part == 0:

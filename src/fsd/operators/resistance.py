@@ -13,16 +13,21 @@ Evaluation at any s > 2:
   Jeffrey 1992, Townsend 2023); the remainder f − c1/ξ − c2 ln(1/ξ) is smooth
   in t = ln ξ and is interpolated there by a monotonicity-preserving cubic
   (``monotone_cubic``: spline slopes with the Fritsch–Carlson/Hyman limiter).
-  ``leave_one_out_errors`` reports the error estimate.
+  The lubrication functions are that interpolant minus R2B∞(s), itself a
+  not-a-knot spline in s (uniform knots, spacing 0.005) of the directly
+  inverted RPY pair mobility (error ``rinf_interpolation_error()`` ≈ 1e-9).
+  ``leave_one_out_errors`` reports the error estimate: up to 6e-3 (absolute)
+  near s ≈ 2.01–2.05, where the table itself changes method, and ≤ 2.3e-4 for
+  s ≥ 2.2.
 - Below the table (ξ < 1e-5): the exact functions are the README near-contact
-  forms; the lubrication functions are those forms minus R2B∞ frozen at the
-  first table point (R2B∞ changes by < 3e-5 over that range).
+  forms; the lubrication functions are those forms minus R2B∞(s).
 - Above the table (s > 4.5): "exact" is R2B∞ itself (the lubrication part is
   taken as zero; at s = 4.5 it is ≤ 1.5e-3) and "lubrication" is zero.
 
-Lubrication-only means R2B − R2B∞ with R2B∞ the inverse of the project's own
-unbounded RPY pair mobility (``fsd.kernels.rpy``), recomputed at every table
-point: this reproduces the shipped lubrication table to ~1e-8 for s ≥ 2.001.
+Lubrication-only means R2B − R2B∞ with R2B∞ = D (M2B∞)⁻¹ D, M2B∞ the
+project's own unbounded RPY pair mobility (``fsd.kernels.rpy``) and
+D = diag(I3, I3, −I5) per sphere: this reproduces the shipped lubrication
+table to its 9 digits for s ≥ 2.001.
 Below s = 2.001 the shipped lubrication rows were generated with R2B∞ frozen at
 s = 2.001 (they equal exact − R2B∞(max(s, 2.001)) to 1e-7; test_resistance
 checks this); here R2B∞ is always taken at the actual s, so that the near and
@@ -33,8 +38,8 @@ Two documented regularisations, used by the near-field operator:
 - ``H_MIN = 1e-3``: lubrication saturates at this minimum gap (the paper's
   code): the functions are evaluated at max(s − 2, h_min).
 - ``R_LUB = 4.0``: lubrication is zero for s ≥ r_lub.  The jump there equals
-  the lubrication value at 4.0 (XA11 ≈ 2.7e-3 is the largest; see
-  ``cutoff_jump``).
+  the lubrication value at 4.0: XG11 = 3.47e-3, XA11 = 2.33e-3 are the largest
+  (``cutoff_jump``).
 """
 
 from __future__ import annotations
@@ -47,7 +52,7 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from ..kernels import lubrication as _lub
-from ..kernels.rpy import rpy_pair_mobility
+from ..kernels import rpy as _rpy
 
 #: Minimum gap at which lubrication saturates (paper's code).
 H_MIN = 1e-3
@@ -122,14 +127,20 @@ def load_tables():
 
 
 def rinf_scalars(s) -> np.ndarray:
-    """(…, 22) scalars of R2B∞ = D (M2B∞)⁻¹ D, M2B∞ the RPY pair mobility, at s ≥ 2."""
+    """(…, 22) scalars of R2B∞ = D (M2B∞)⁻¹ D, M2B∞ the RPY pair mobility.
+
+    The r ≥ 2 RPY formulas are used as given, also for the few s slightly
+    below 2 that pad the spline knots (``rinf_spline``).
+    """
     s = np.asarray(s, dtype=np.float64)
     out = np.empty(s.shape + (22,))
-    basis = _lub.tensor_form_basis(_EZ)
-    for idx, sv in np.ndenumerate(s):
-        R = _D @ np.linalg.inv(rpy_pair_mobility(_EZ, sv)) @ _D
-        a, b, _ = _lub.scalars_from_pair_resistance(_EZ, R, basis)
-        out[idx] = np.r_[a, b]
+    proj = np.linalg.pinv(_lub.tensor_form_basis(_EZ))  # least-squares projection
+    flat = s.reshape(-1)
+    M = np.empty((flat.shape[0], 22, 22))
+    for k, sv in enumerate(flat):
+        _rpy.rpy_pair_mobility_kernel(_EZ, float(sv), _rpy.BASIS, _rpy.EPS, M[k])
+    Rinf = _D @ np.linalg.inv(M) @ _D
+    out[...] = (Rinf.reshape(flat.shape[0], -1) @ proj.T).reshape(out.shape)
     return out
 
 
@@ -208,15 +219,56 @@ def lubrication_points():
     return s, lub
 
 
+#: Knot spacing of the R2B∞ spline (uniform in s, padded past both ends of [2, 4.5]).
+RINF_STEP = 0.005
+
+
+@dataclass(frozen=True)
+class LubricationInterpolant:
+    """Arrays for ``fsd.kernels.lubrication.lubrication_scalars``: R2B (interpolated
+    table) minus R2B∞ (cubic spline of the exact inverse RPY pair mobility on
+    uniform knots s0 + k·hs, not-a-knot)."""
+
+    exact: ScalarInterpolant
+    s0: float
+    hs: float
+    coef_rinf: np.ndarray  # (4, m − 1, 22)
+
+    def args(self):
+        return (*self.exact.args(), self.s0, self.hs, self.coef_rinf)
+
+
+@functools.lru_cache(maxsize=1)
+def rinf_spline():
+    """(knots, values, scipy CubicSpline) of the R2B∞ scalars on [2, 4.5]."""
+    s_tab = load_tables()[0]
+    m = int(round((s_tab[-1] - 2.0) / RINF_STEP))
+    # four padding knots below s = 2 keep the not-a-knot end condition away from contact
+    knots = 2.0 + RINF_STEP * np.arange(-4, m + 5)
+    vals = rinf_scalars(knots)
+    return knots, vals, CubicSpline(knots, vals, axis=0, bc_type="not-a-knot")
+
+
 @functools.lru_cache(maxsize=1)
 def interpolants():
-    """(exact, lubrication) ``ScalarInterpolant`` built from the packaged tables."""
+    """(exact ``ScalarInterpolant``, ``LubricationInterpolant``) from the packaged tables.
+
+    Below the table the exact functions are the near-contact forms; the
+    lubrication functions are always exact − R2B∞(s), R2B∞ at the same s.
+    """
     s, exact, _ = load_tables()
-    _, lub = lubrication_points()
-    # below the table: exact = the near-contact forms; lubrication = forms − R2B∞(s_0)
     ex = _build(s, exact, FORM_CONSTANT)
-    lu = _build(s, lub, FORM_CONSTANT - (exact[0] - lub[0]))
+    knots, _, spl = rinf_spline()
+    lu = LubricationInterpolant(ex, float(knots[0]), RINF_STEP, np.ascontiguousarray(spl.c))
     return ex, lu
+
+
+def rinf_interpolation_error() -> float:
+    """Largest error of the R2B∞ spline at the midpoints of its knots (vs. direct inversion)."""
+    knots, _, spl = rinf_spline()
+    mid = 0.5 * (knots[1:] + knots[:-1])
+    mid = mid[(mid > 2.0) & (mid < load_tables()[0][-1])]
+    return float(np.abs(spl(mid) - rinf_scalars(mid)).max())
 
 
 def _evaluate(interp: ScalarInterpolant, xi) -> np.ndarray:
@@ -225,6 +277,14 @@ def _evaluate(interp: ScalarInterpolant, xi) -> np.ndarray:
     out = np.empty((flat.shape[0], 22))
     _lub.eval_scalars_many(flat, *interp.args(), out)
     return out.reshape(xi.shape + (22,))
+
+
+def _evaluate_lub(interp: LubricationInterpolant, s, h_min, r_lub) -> np.ndarray:
+    s = np.asarray(s, dtype=np.float64)
+    flat = np.ascontiguousarray(s.reshape(-1))
+    out = np.empty((flat.shape[0], 22))
+    _lub.lubrication_scalars_many(flat, float(h_min), float(r_lub), *interp.args(), out)
+    return out.reshape(s.shape + (22,))
 
 
 def _as_dict(arr):
@@ -253,9 +313,8 @@ def resistance_scalars(s, *, h_min: float = 0.0, r_lub: float | None = None) -> 
     exact[inside] = _evaluate(ex_i, xi[inside])
     if np.any(~inside):
         exact[~inside] = rinf_scalars(s[~inside])
-    xi_l = np.maximum(xi, float(h_min))
-    on = inside if r_lub is None else inside & (s < float(r_lub))
-    lub[on] = _evaluate(lu_i, xi_l[on])
+    cut = np.inf if r_lub is None else float(r_lub)
+    lub[inside] = _evaluate_lub(lu_i, s[inside], h_min, cut)
     return {"exact": _as_dict(exact), "lubrication": _as_dict(lub)}
 
 
@@ -263,14 +322,21 @@ def leave_one_out_errors(kind: str = "lubrication") -> dict:
     """Leave-one-out error of the interpolation at the interior table points.
 
     For each interior point k the interpolant is rebuilt without it and
-    evaluated there.  This is pessimistic (the local spacing doubles).
-    Returns {name: {"max_abs": …, "max_rel": …, "s_at_max_rel": …}}, with the
-    relative error taken against max(|f_k|, 1e-3 · max|f|).
+    evaluated there.  This is pessimistic (the local spacing doubles).  The
+    lubrication functions carry the same absolute error as the exact ones
+    (R2B∞ is not taken from the table but computed; its spline error is
+    ``rinf_interpolation_error()``); only the relative error differs.
+    Returns {name: {"max_abs": …, "max_rel": …, "s_at_max_rel": …,
+    "max_abs_smooth": …}}, the relative error taken against
+    max(|f_k|, 1e-3 · max|f|); ``max_abs_smooth`` is the largest error at
+    s ≥ 2.2, away from s ≈ 2.01–2.05 where the table changes from the
+    near-contact forms to Lamb's-solution data (README) and is least smooth.
     """
     s, exact, _ = load_tables()
-    values = exact if kind == "exact" else lubrication_points()[1]
+    lub = lubrication_points()[1]
+    values = exact if kind == "exact" else lub
     xi = s - 2.0
-    g = values - _singular(xi)
+    g = exact - _singular(xi)
     t = np.log(xi)
     err = np.zeros((len(s) - 2, 22))
     for k in range(1, len(s) - 1):
@@ -285,6 +351,7 @@ def leave_one_out_errors(kind: str = "lubrication") -> dict:
             "max_abs": float(np.abs(err[:, q]).max()),
             "max_rel": float(rel[k, q]),
             "s_at_max_rel": float(s[k + 1]),
+            "max_abs_smooth": float(np.abs(err[s[1:-1] >= 2.2, q]).max()),
         }
     return out
 
