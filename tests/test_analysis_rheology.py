@@ -7,6 +7,7 @@ import pytest
 from scipy.signal import lfilter
 
 from fsd.analysis.rheology import (
+    dissipation_series,
     normalise_by_rest,
     phi_iso,
     rest_dissipation,
@@ -14,6 +15,7 @@ from fsd.analysis.rheology import (
     stress_observables,
 )
 from fsd.analysis.synthetic import trajectory_dataset
+from fsd.analysis.tables import reduce_series
 from fsd.tensors import to_pairs
 
 ETA = 1 / (6 * math.pi)
@@ -116,6 +118,15 @@ def test_isolated_shakers_dissipate_phi_iso(rng):
     assert r["Phi0_frames_over_iso"].value == pytest.approx(1.0)
     # Π0 = −tr Σ_p/3 = 0.3 n for the pure-pressure interparticle stress
     assert r["Pi0"].value == pytest.approx(0.3 * n)
+    # the time series of the same: 1, 1 and 0 at every frame / sample (fig:phi-edi0)
+    series = dissipation_series(ds, max_points=100)
+    assert series["sample_time"].size == 100
+    np.testing.assert_allclose(series["Phi_int_over_iso"], 1.0)
+    np.testing.assert_allclose(series["Phi_hydro_over_iso"], 1.0)
+    np.testing.assert_allclose(series["Phi_inter_over_iso"], 0.0, atol=1e-12)
+    tabs = reduce_series(ds, max_points=100)
+    assert len(tabs["frames"]) == nf and len(tabs["samples"]) == 100
+    np.testing.assert_allclose(tabs["frames"]["Phi_hydro_over_iso"], 1.0)
 
 
 def test_normalisation_by_rest_run(rng):

@@ -28,7 +28,13 @@ from .orientation import (
     sphere_grid,
     sphere_histogram,
 )
-from .rheology import normalise_by_rest, phi_iso, rest_dissipation, stress_observables
+from .rheology import (
+    dissipation_series,
+    normalise_by_rest,
+    phi_iso,
+    rest_dissipation,
+    stress_observables,
+)
 from .steady import (
     BlockAverage,
     SteadyState,
@@ -44,6 +50,7 @@ from .tables import (
     read_table,
     reduce_curves,
     reduce_scalars,
+    reduce_series,
     run_parameters,
     wide_table,
     write_table,
@@ -65,6 +72,7 @@ from .theory import (
 
 __all__ = [
     "check_run",
+    "dissipation_series",
     "abp_swim_diffusivity",
     "add_rest_normalisation",
     "block_average",
@@ -99,6 +107,7 @@ __all__ = [
     "rafai_curves",
     "read_table",
     "reduce_curves",
+    "reduce_series",
     "reduce_scalars",
     "rest_dissipation",
     "run_parameters",

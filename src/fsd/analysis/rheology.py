@@ -28,6 +28,7 @@ __all__ = [
     "normalise_by_rest",
     "phi_iso",
     "squirmer_strain",
+    "dissipation_series",
 ]
 
 
@@ -123,4 +124,41 @@ def normalise_by_rest(sheared: dict[str, Estimate], rest: dict[str, Estimate]) -
         out[f"{key}_over_Phi0"] = ratio(sheared[key], rest["Phi0"])
     for key in ("N1", "N2"):
         out[f"{key}_over_Pi0"] = ratio(sheared[key], rest["Pi0"])
+    return out
+
+
+def dissipation_series(ds, max_points: int | None = 2000) -> dict[str, np.ndarray]:
+    """Time evolution of the dissipation (paper fig:phi-edi0 a and its inset).
+
+    ``sample_time`` with ``Phi_int``, ``Phi_ext`` and, when B2 ≠ 0,
+    ``Phi_int_over_iso`` from the sample series (decimated by block means to at
+    most ``max_points``); ``frame_time`` with the hydrodynamic and
+    interparticle parts ``Phi_hydro_over_iso``, ``Phi_inter_over_iso`` from the
+    per-frame stresslets.
+    """
+    t = C.sample_times(ds)
+    pint = np.asarray(ds["Phi_int"].values, dtype=np.float64)
+    pext = np.asarray(ds["Phi_ext"].values, dtype=np.float64)
+    b = 1 if not max_points else max(1, int(np.ceil(t.size / max_points)))
+    n = (t.size // b) * b
+
+    def dec(x):
+        return x[:n].reshape(-1, b).mean(axis=1)
+
+    out = {"sample_time": dec(t), "Phi_int": dec(pint), "Phi_ext": dec(pext)}
+    B2 = C.attr(ds, "B2", 0.0)
+    iso = phi_iso(C.attr(ds, "phi"), B2)
+    if iso > 0:
+        out["Phi_int_over_iso"] = out["Phi_int"] / iso
+        V = C.volume(ds)
+        frames = np.arange(ds.sizes["frame"])
+        ph, pi = np.empty(frames.size), np.empty(frames.size)
+        names = ("orientation", "stresslet_hydro", "stresslet_inter")
+        for k, (_, fr) in enumerate(C.iter_frames(ds, names, frames)):
+            es = squirmer_strain(fr["orientation"], B2)
+            ph[k] = np.einsum("pij,pij->", from_pairs(fr["stresslet_hydro"]), es) / V
+            pi[k] = np.einsum("pij,pij->", from_pairs(fr["stresslet_inter"]), es) / V
+        out["frame_time"] = C.frame_times(ds)
+        out["Phi_hydro_over_iso"] = ph / iso
+        out["Phi_inter_over_iso"] = pi / iso
     return out

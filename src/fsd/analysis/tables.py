@@ -22,7 +22,7 @@ import pandas as pd
 from . import _common as C
 from .dynamics import diffusivities
 from .orientation import orientation_distribution, orientation_observables
-from .rheology import rest_dissipation, stress_observables
+from .rheology import dissipation_series, rest_dissipation, stress_observables
 from .structure import structure_observables
 from .theory import abp_swim_diffusivity, peclet_prime
 
@@ -31,6 +31,7 @@ __all__ = [
     "run_parameters",
     "reduce_scalars",
     "reduce_curves",
+    "reduce_series",
     "write_table",
     "read_table",
     "merge_tables",
@@ -149,6 +150,34 @@ def _sphere_frame(d) -> pd.DataFrame:
             "P_stderr": d["P_stderr"].ravel(),
         }
     )
+
+
+def reduce_series(ds, max_points: int = 2000) -> dict[str, pd.DataFrame]:
+    """Time-series tables of one run: ``samples`` (decimated Φ_int, Φ_ext, Φ_int/Φ_iso,
+    Σ_p,xy, and the per-frame ``orientation`` order and, for shakers, the
+    ``frames`` table of the Φ parts (fig:phi-edi0 a and inset)."""
+    from .orientation import orientation_series
+
+    params = run_parameters(ds)
+    d = dissipation_series(ds, max_points)
+    cols = [k for k in ("Phi_int", "Phi_ext", "Phi_int_over_iso") if k in d]
+    samples = pd.DataFrame({"time": d["sample_time"], **{k: d[k] for k in cols}})
+    sig = C.particle_stress_series(ds)[:, 0, 1]
+    b = max(1, int(np.ceil(sig.size / max_points))) if max_points else 1
+    n = (sig.size // b) * b
+    samples["Sigma_xy"] = sig[:n].reshape(-1, b).mean(axis=1)
+    o = orientation_series(ds)
+    frames = pd.DataFrame(
+        {"time": o["time"], "pxpy": o["pxpy"], "polar": o["polar"], "nematic": o["nematic"]}
+    )
+    if "frame_time" in d:
+        frames["Phi_hydro_over_iso"] = d["Phi_hydro_over_iso"]
+        frames["Phi_inter_over_iso"] = d["Phi_inter_over_iso"]
+    out = {"samples": samples, "frames": frames}
+    for df in out.values():
+        for k, v in params.items():
+            df[k] = v
+    return out
 
 
 def write_table(df: pd.DataFrame, path) -> Path:
