@@ -177,7 +177,7 @@ def test_nan_stops_with_a_clear_message(tmp_path, monkeypatch):
 
 
 def test_bad_input_leaves_no_output(tmp_path):
-    for bad in ({**BASE, "phi": 0.9}, {**BASE, "model": "fsd"}, {**BASE, "integrator": "heun"}):
+    for bad in ({**BASE, "phi": 0.9}, {**BASE, "N": 1}, {**BASE, "integrator": "heun"}):
         with pytest.raises(ConfigError):
             run(bad, tmp_path / "x" / "bad.nc")
     assert not (tmp_path / "x").exists()
@@ -195,3 +195,31 @@ def test_cli_reports_config_errors(tmp_path):
     assert "'N' = 1" in res.stderr and "[2," in res.stderr
     assert not list(tmp_path.glob("o.nc*"))
     assert os.listdir(tmp_path) == ["bad.yaml"]
+
+
+def test_fsd_run_resumes_bitwise(tmp_path, monkeypatch):
+    # the warm start of GMRES is part of the checkpoint
+    cfg = {
+        **BASE,
+        "N": 12,
+        "phi": 0.3,
+        "model": "fsd",
+        "t_end": 0.03,
+        "output": {"frame_every": 5, "series_every": 1, "checkpoint_every": 10},
+    }
+    ref, _ = arrays(run(cfg, tmp_path / "ref.nc"))
+    assert np.all(ref["gmres_iterations"][1:] > 0)
+    real_advance = driver.Simulation.advance
+
+    def dying(self, state, ev):
+        if state.step == 15:
+            raise KeyboardInterrupt
+        return real_advance(self, state, ev)
+
+    monkeypatch.setattr(driver.Simulation, "advance", dying)
+    with pytest.raises(KeyboardInterrupt):
+        run(cfg, tmp_path / "b.nc")
+    monkeypatch.setattr(driver.Simulation, "advance", real_advance)
+    got, _ = arrays(run(cfg, tmp_path / "b.nc", resume=True))
+    for k in ref:
+        assert np.array_equal(ref[k], got[k]), k

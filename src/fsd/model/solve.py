@@ -9,8 +9,9 @@ Model levels:
 - ``"none"``: free draining.  Each sphere moves as if alone:
   U - U∞ = U_s + F/(6πηa), Ω - Ω∞ = Ω_s + L/(8πηa³), and its stresslet is the
   isolated-sphere value (20/3)πηa³ (E∞ + E_s) (paper eq:stresslet).
-- ``"farfield"`` and ``"fsd"``: the far-field mobility and the full FSD
-  saddle-point solve (not in this version).
+- ``"farfield"``: the far-field grand mobility M∞ (PSE) alone, by the same
+  saddle-point system without lubrication.
+- ``"fsd"``: far field plus pairwise lubrication (``fsd.model.saddle``).
 """
 
 from __future__ import annotations
@@ -20,21 +21,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..dynamics.kinematics import imposed_flow, squirmer_kinematics
+from ..tensors import pack, unpack
+from .saddle import SaddlePointSolver, SolverError
+
+__all__ = ["solve", "Solution", "BulkStress", "SolverError", "check_model", "AVAILABLE_MODELS"]
 
 #: Model levels that this version can solve.
-AVAILABLE_MODELS = ("none",)
+AVAILABLE_MODELS = ("none", "farfield", "fsd")
 
 ROTATIONAL_MOBILITY = 0.75  # 1/(8 pi eta a^3) in units a = 1, 6 pi eta a = 1
 STRESSLET_COEFF = 10.0 / 9.0  # (20/3) pi eta a^3
-
-
-class SolverError(RuntimeError):
-    """A hydrodynamic solve that did not converge."""
-
-    def __init__(self, message: str, iterations: int = 0, residual: float = float("nan")):
-        super().__init__(message)
-        self.iterations = iterations
-        self.residual = residual
 
 
 @dataclass(frozen=True)
@@ -58,6 +54,7 @@ class Solution:
     E_s: np.ndarray  # (N,3,3) squirmer strains used
     iterations: int
     model: str
+    raw: np.ndarray | None = None  # saddle-point unknowns, for a warm start
 
 
 def check_model(model: str) -> None:
@@ -84,6 +81,10 @@ def solve(
     model: str = "fsd",
     tol: float = 1e-3,
     pair_stress=None,
+    xi=None,
+    guess=None,
+    threads: int = 1,
+    lubrication: dict | None = None,
 ) -> Solution:
     """Velocities and stresslets of force- and torque-free squirmers.
 
@@ -91,7 +92,10 @@ def solve(
     torque on each particle.  ``pair_stress`` (N,3,3) is each particle's
     interparticle stresslet -1/2 Σ_j r_ij F_ij; it gives the interparticle
     part of the bulk stress (the -n<xF> term in pair form, which is the form
-    that is well defined in a periodic box).
+    that is well defined in a periodic box).  ``tol`` is the relative
+    tolerance of both the Ewald sum and GMRES; ``guess`` a previous Solution
+    of the same particles, or its ``raw`` vector (warm start); ``lubrication`` options of
+    ``NearField`` (r_lub, h_min).
     """
     check_model(model)
     x = np.asarray(positions, dtype=np.float64)
@@ -102,12 +106,32 @@ def solve(
     Us, Os, Es = squirmer_kinematics(p, B1, B2, C1)
     _, _, Einf = imposed_flow(x[:1], shear_rate)
 
-    # free draining (the only level so far)
-    U = Us + F
-    Omega = Os + ROTATIONAL_MOBILITY * L
-    S = STRESSLET_COEFF * (Einf[None] + Es)
+    iterations = 0
+    raw = None
+    if model == "none":
+        U = Us + F
+        Omega = Os + ROTATIONAL_MOBILITY * L
+        S = STRESSLET_COEFF * (Einf[None] + Es)
+    else:
+        from ..operators.farfield import FarFieldMobility
+        from ..operators.nearfield import NearField
+
+        far = FarFieldMobility(x, box, tol=tol, xi=xi, threads=threads)
+        near = NearField(x, box, **(lubrication or {})) if model == "fsd" else None
+        solver = SaddlePointSolver(far, near)
+        x0 = getattr(guess, "raw", guess)
+        if x0 is not None and np.shape(x0) != (17 * n,):
+            x0 = None  # another particle number: no warm start
+        res = solver.solve(pack(Einf[None] + Es), np.concatenate([F, L], axis=1), tol=tol, x0=x0)
+        U = Us + res.V[:, :3]
+        Omega = Os + res.V[:, 3:]
+        S = unpack(res.S)
+        iterations = res.iterations
+        raw = res.z
 
     V = box.volume
     inter = np.zeros((3, 3)) if pair_stress is None else np.sum(pair_stress, axis=0) / V
     stress = BulkStress(hydro=S.sum(axis=0) / V, inter=inter)
-    return Solution(U=U, Omega=Omega, S=S, stress=stress, E_s=Es, iterations=0, model=model)
+    return Solution(
+        U=U, Omega=Omega, S=S, stress=stress, E_s=Es, iterations=iterations, model=model, raw=raw
+    )

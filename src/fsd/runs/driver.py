@@ -93,9 +93,13 @@ def _atomic_savez(path: Path, **arrays) -> None:
 class Simulation:
     """The step loop of one run; ``run()`` is the public entry point."""
 
-    def __init__(self, cfg: RunConfig, box: Box):
+    def __init__(self, cfg: RunConfig, box: Box, threads: int = 1):
         self.cfg = cfg
         self.L = box.L.copy()
+        self.threads = int(threads)
+        # the last saddle-point solution: the warm start of the next solve; it
+        # is part of the checkpoint, so a resumed run repeats the same iterates
+        self.guess = None
         s = cfg.squirmer
         self.d_r = s.rotational_diffusivity
         self.gap_cut = cfg.repulsion.gap_cutoff
@@ -131,6 +135,8 @@ class Simulation:
                 model=cfg.model,
                 tol=cfg.tolerance,
                 pair_stress=pf.virial,
+                guess=self.guess,
+                threads=self.threads,
             )
         except SolverError as err:
             raise RunError(
@@ -139,6 +145,7 @@ class Simulation:
                 f"hydrodynamic solve failed after {err.iterations} iterations "
                 f"(residual {err.residual:.3g}): {err}",
             ) from err
+        self.guess = sol.raw
         Uinf, Oinf, _ = imposed_flow(state.x, cfg.shear_rate)
         U = Uinf + sol.U
         Omega = Oinf[None, :] + sol.Omega
@@ -244,12 +251,15 @@ def run(
         import numba
 
         numba.set_num_threads(int(threads))
-    return _Runner(cfg, out, parts, progress).execute(resume)
+    return _Runner(cfg, out, parts, progress, 1 if threads is None else int(threads)).execute(
+        resume
+    )
 
 
 class _Runner:
-    def __init__(self, cfg: RunConfig, out: Path, parts: Path, progress):
+    def __init__(self, cfg: RunConfig, out: Path, parts: Path, progress, threads: int = 1):
         self.cfg = cfg
+        self.threads = threads
         self.out = out
         self.parts = parts
         self.progress = sys.stderr.isatty() if progress is None else bool(progress)
@@ -273,12 +283,13 @@ class _Runner:
             tilt=np.float64(state.tilt),
             L=np.asarray(self.sim.L),
             rng=np.array(json.dumps(state.rng.bit_generator.state)),
+            guess=np.zeros(0) if self.sim.guess is None else self.sim.guess,
             n_segments=np.int64(n_segments),
             complete=np.bool_(complete),
             config=np.array(dump_config(self.cfg)),
         )
 
-    def _load_checkpoint(self) -> tuple[State, Box, int, bool]:
+    def _load_checkpoint(self):
         with np.load(self.ckpt) as z:
             saved = str(z["config"])
             if saved != dump_config(self.cfg):
@@ -292,7 +303,8 @@ class _Runner:
                 int(z["step"]), z["x"].copy(), z["xu"].copy(), z["p"].copy(), float(z["tilt"]), rng
             )
             box = Box(z["L"], state.tilt)
-            return state, box, int(z["n_segments"]), bool(z["complete"])
+            guess = z["guess"].copy() if z["guess"].size else None
+            return state, box, int(z["n_segments"]), bool(z["complete"]), guess
 
     def _segment(self, k: int) -> Path:
         return self.parts / f"segment_{k:06d}.npz"
@@ -300,13 +312,14 @@ class _Runner:
     def execute(self, resume: bool) -> Path:
         complete = False
         if resume and self.ckpt.exists():
-            state, box, n_seg, complete = self._load_checkpoint()
+            state, box, n_seg, complete, guess = self._load_checkpoint()
             for stale in self.parts.glob(".*.tmp"):
                 stale.unlink()  # a write that was interrupted
             for seg in self.parts.glob("segment_*.npz"):
                 if int(seg.stem.split("_")[1]) >= n_seg:
                     seg.unlink()  # written after the checkpoint: redone below
-            self.sim = Simulation(self.cfg, box)
+            self.sim = Simulation(self.cfg, box, self.threads)
+            self.sim.guess = guess
         else:
             state, box = self._initial()  # may raise before anything is written
             if self.parts.exists():
@@ -314,7 +327,7 @@ class _Runner:
             self.out.parent.mkdir(parents=True, exist_ok=True)
             self.parts.mkdir()
             n_seg = 0
-            self.sim = Simulation(self.cfg, box)
+            self.sim = Simulation(self.cfg, box, self.threads)
             self._save_checkpoint(state, n_seg)
         if not complete:
             n_seg = self._loop(state, n_seg, self.cfg.n_steps)
