@@ -230,6 +230,11 @@ def diffusivities(
 ) -> dict[str, Estimate]:
     """D_yy, D_xy, D_zz, C_yy, C_xy of one run, and D0 (⟨|Δr|²⟩/6 slope) if γ̇ = 0.
 
+    ``fit_range`` (τ_lo, τ_hi) defaults to the last 80 % of the lags (lags up to
+    ``max_lag_fraction`` of the steady window); it is returned as
+    ``msd_fit_lo``/``msd_fit_hi``.  Choose it past the longest relaxation time
+    of the run (τ_a, τ_r, 1/γ̇) for the long-time limits of eq:msd.
+
     Warns when the unwrapped positions are not a Lees–Edwards lab-frame
     trajectory (:func:`unwrap_consistency`): D_xy and C_xy are then unreliable.
     """
@@ -244,9 +249,15 @@ def diffusivities(
                 stacklevel=2,
             )
     curves = msd_curves(ds, t0, groups=groups, max_lag_fraction=max_lag_fraction)
+    if fit_range is None:
+        T = float(curves["lag"][-1])
+        fit_range = (0.2 * T, T)
     out = fit_shear_diffusivities(curves, gd, fit_range)
     if gd == 0:
         out.update(fit_total_diffusivity(curves, fit_range))
+    # record the lag window the fits used
+    out["msd_fit_lo"] = Estimate(float(fit_range[0]), 0.0)
+    out["msd_fit_hi"] = Estimate(float(fit_range[1]), 0.0)
     return out
 
 

@@ -198,7 +198,7 @@ def structure_observables(
     """Accumulate g(r), p·r̂, g(r, θ) and P(r̂) over the steady frames of a run.
 
     ``stride`` uses every stride-th steady frame; ``r_max`` defaults to
-    min(8, half the smallest box side).  The frames are split into
+    min(10, half the smallest box side).  The frames are split into
     ``n_blocks`` contiguous blocks; the standard errors of every result are the
     scatter of the block results over √n_blocks (with fewer than 2 blocks,
     counting errors that ignore correlations).  Further keywords go to
@@ -206,7 +206,7 @@ def structure_observables(
     """
     L = C.box_lengths(ds)
     if r_max is None:
-        r_max = min(8.0, 0.5 * float(np.min(L)) * 0.999)
+        r_max = min(10.0, 0.5 * float(np.min(L)) * 0.999)
     frames = C.frames_after(ds, t0)[:: max(1, int(stride))]
     tilts = np.asarray(ds["tilt"].values, dtype=np.float64)
     N, V = C.n_particles(ds), C.volume(ds)
