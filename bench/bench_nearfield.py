@@ -8,7 +8,8 @@ and the measured jump of each lubrication function at the cutoff r_lub = 4.
 
 Positions: ``fsd.runs.packing.random_packing`` at phi = 0.45 (cubic box).
 Assembly = ``NearField(positions, box)`` (pair list, 22×22 blocks, four BSR
-matrices); the pair-list part is also timed alone.  Apply = (V, E) ↦ (F, S)
+matrices), and ``update`` = the same rebuild reusing the block storage (the
+per-step path); the pair-list part is also timed alone.  Apply = (V, E) ↦ (F, S)
 with scipy BSR products and with the numba matrix-free block product.  The
 first call of each kind compiles (or loads) numba kernels and is not counted;
 the median of ``--repeat`` runs is reported.
@@ -56,6 +57,7 @@ def main() -> None:
         assemble = _median_time(lambda x=x, box=box: NearField(x, box), args.repeat)
         pairs = _median_time(lambda x=x, box=box: box.pairs(x, 4.0), args.repeat)
         nf = NearField(x, box)
+        update = _median_time(lambda nf=nf, x=x: nf.update(x), args.repeat)
         rng = np.random.default_rng(0)
         V, E = rng.normal(size=6 * N), rng.normal(size=5 * N)
         nf.apply_matrix_free(V, E)
@@ -76,6 +78,7 @@ def main() -> None:
                 "packing_s": round(t_pack, 3),
                 "pairlist_s": round(pairs, 4),
                 "assembly_s": round(assemble, 4),
+                "update_s": round(update, 4),
                 "close_R_FU_s": round(close, 4),
                 "apply_bsr_s": round(bsr, 5),
                 "apply_matrix_free_s": round(free, 5),

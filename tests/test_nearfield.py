@@ -224,3 +224,23 @@ def test_closed_form_pair_kernel_matches_tensor_forms():
         out = np.empty((22, 22))
         pair_resistance_fast(d, sc, BASIS, out)
         assert np.allclose(out, pair_resistance(d, sc[:11], sc[11:]), rtol=0, atol=1e-14)
+
+
+def test_update_reuses_storage_and_matches_fresh_build():
+    box = fsd.Box((9.0, 9.0, 9.0), 0.1)
+    x = _spread(24, box, seed=9)
+    nf = NearField(x, box)
+    rng = np.random.default_rng(4)
+    y = box.wrap(x + 0.05 * rng.normal(size=x.shape))
+    box2 = box.advanced(0.3)
+    nf.update(y, box2)
+    fresh = NearField(y, box2)
+    assert np.shares_memory(nf.R_FU.data, nf._storage[0])
+    assert np.array_equal(nf.dense(), fresh.dense())
+    # fewer particles, then more than the storage holds
+    nf.update(y[:10])
+    assert np.array_equal(nf.dense(), NearField(y[:10], box2).dense())
+    big = fsd.Box((6.0, 6.0, 6.0))
+    z = _spread(14, big, seed=3)
+    nf.update(z, big)
+    assert np.array_equal(nf.dense(), NearField(z, big).dense())

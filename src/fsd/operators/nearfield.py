@@ -109,27 +109,79 @@ def _bsr_apply(indptr, indices, data, x, out):
                 out[ib * R + a] += acc
 
 
+@njit(cache=True)
+def _find(indices, lo, hi, c):
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if indices[mid] <= c:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
+def _structure_kernel(n, i, j):
+    """Block rows with sorted, unique columns (diagonal always present) and pair slots."""
+    count = np.ones(n, dtype=np.int64)
+    P = i.shape[0]
+    for p in range(P):
+        if i[p] != j[p]:
+            count[i[p]] += 1
+            count[j[p]] += 1
+    start = np.zeros(n + 1, dtype=np.int64)
+    for r in range(n):
+        start[r + 1] = start[r] + count[r]
+    cols = np.empty(start[n], dtype=np.int64)
+    fill = start[:n].copy()
+    for r in range(n):
+        cols[fill[r]] = r
+        fill[r] += 1
+    for p in range(P):
+        if i[p] != j[p]:
+            cols[fill[i[p]]] = j[p]
+            fill[i[p]] += 1
+            cols[fill[j[p]]] = i[p]
+            fill[j[p]] += 1
+    # sort each row (short: insertion sort) and drop duplicate images of a pair
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    indices = np.empty(start[n], dtype=np.int64)
+    q = 0
+    for r in range(n):
+        lo = start[r]
+        hi = start[r + 1]
+        for u in range(lo + 1, hi):
+            v = cols[u]
+            w = u - 1
+            while w >= lo and cols[w] > v:
+                cols[w + 1] = cols[w]
+                w -= 1
+            cols[w + 1] = v
+        for u in range(lo, hi):
+            if u == lo or cols[u] != cols[u - 1]:
+                indices[q] = cols[u]
+                q += 1
+        indptr[r + 1] = q
+    indices = indices[:q].copy()
+    pii = np.empty(P, dtype=np.int64)
+    pij = np.empty(P, dtype=np.int64)
+    pji = np.empty(P, dtype=np.int64)
+    pjj = np.empty(P, dtype=np.int64)
+    for p in range(P):
+        a = i[p]
+        b = j[p]
+        pii[p] = _find(indices, indptr[a], indptr[a + 1], a)
+        pij[p] = _find(indices, indptr[a], indptr[a + 1], b)
+        pji[p] = _find(indices, indptr[b], indptr[b + 1], a)
+        pjj[p] = _find(indices, indptr[b], indptr[b + 1], b)
+    return indptr, indices, pii, pij, pji, pjj
+
+
 def _structure(n, i, j):
     """Block sparsity (indptr, indices) with all diagonals, and the four block slots per pair."""
-    off = i != j
-    a = np.minimum(i[off], j[off])
-    b = np.maximum(i[off], j[off])
-    keys = np.unique(a * n + b)
-    ua, ub = keys // n, keys % n
-    diag = np.arange(n, dtype=np.int64)
-    rows = np.concatenate([diag, ua, ub])
-    cols = np.concatenate([diag, ub, ua])
-    order = np.lexsort((cols, rows))
-    rows, cols = rows[order], cols[order]
-    indptr = np.zeros(n + 1, dtype=np.int64)
-    np.add.at(indptr, rows + 1, 1)
-    indptr = np.cumsum(indptr)
-    flat = rows * n + cols
-
-    def slot(r_, c_):
-        return np.searchsorted(flat, r_ * n + c_).astype(np.int64)
-
-    return indptr, cols.astype(np.int64), slot(i, i), slot(i, j), slot(j, i), slot(j, j)
+    return _structure_kernel(
+        int(n), np.ascontiguousarray(i, dtype=np.int64), np.ascontiguousarray(j, dtype=np.int64)
+    )
 
 
 class NearField:
@@ -137,7 +189,13 @@ class NearField:
 
     ``r_lub`` (default ``resistance.R_LUB`` = 4) is the cutoff beyond which
     lubrication is zero; ``h_min`` (default ``resistance.H_MIN`` = 1e-3) the
-    gap at which it saturates.  ``pairs`` is the ``Box.pairs`` list used.
+    gap at which it saturates (closer pairs, even overlapping ones, get the
+    value at h_min).  ``pairs`` is the ``Box.pairs`` list used.
+
+    ``update(positions, box)`` rebuilds the operator for a new configuration
+    and reuses the block storage (first-touch page faults of the ~200 MB at
+    N = 8192 otherwise cost more than the assembly): matrices taken from the
+    object before an update are overwritten by it.
     """
 
     def __init__(self, positions, box, *, r_lub: float = _res.R_LUB, h_min: float = _res.H_MIN):
@@ -146,33 +204,49 @@ class NearField:
             raise ValueError(f"NearField: r_lub must be in (2, {s_tab[-1]}], got {r_lub}")
         if not h_min > 0.0:
             raise ValueError(f"NearField: h_min must be > 0, got {h_min}")
-        x = np.ascontiguousarray(np.atleast_2d(np.asarray(positions, dtype=np.float64)))
-        self.n = x.shape[0]
-        self.box = box
         self.r_lub = float(r_lub)
         self.h_min = float(h_min)
-        self.pairs = box.pairs(x, self.r_lub)
-        # gaps below h_min (even overlaps) use the saturated value at h_min
-        self.min_distance = float(self.pairs.r.min()) if len(self.pairs) else np.inf
-        self.R_FU, self.R_FE, self.R_SU, self.R_SE = self._assemble(np.ones(len(self.pairs), bool))
+        self._storage = None
+        self.update(positions, box)
 
-    def _assemble(self, mask):
+    def update(self, positions, box=None) -> NearField:
+        """Rebuild for new positions (and optionally a new box, e.g. a new tilt)."""
+        x = np.ascontiguousarray(np.atleast_2d(np.asarray(positions, dtype=np.float64)))
+        if box is not None:
+            self.box = box
+        self.n = x.shape[0]
+        self.pairs = self.box.pairs(x, self.r_lub)
+        self.min_distance = float(self.pairs.r.min()) if len(self.pairs) else np.inf
+        self.R_FU, self.R_FE, self.R_SU, self.R_SE = self._assemble(None, reuse=True)
+        return self
+
+    def _buffers(self, nb, reuse):
+        shapes = ((6, 6), (6, 5), (5, 6), (5, 5))
+        if reuse and self._storage is not None and self._storage[0].shape[0] >= nb:
+            bufs = [a[:nb] for a in self._storage]
+            for a in bufs:
+                a.fill(0.0)
+            return bufs
+        cap = nb + nb // 10 + 16 if reuse else nb
+        store = [np.zeros((cap,) + s) for s in shapes]
+        if reuse:
+            self._storage = store
+        return [a[:nb] for a in store]
+
+    def _assemble(self, mask, reuse=False):
         n = self.n
         pl = self.pairs
-        i = pl.i[mask].astype(np.int64)
-        j = pl.j[mask].astype(np.int64)
-        d = np.ascontiguousarray(pl.d[mask])
-        r = np.ascontiguousarray(pl.r[mask])
+        if mask is None:
+            i, j, d, r = pl.i, pl.j, pl.d, pl.r
+        else:
+            i, j, d, r = pl.i[mask], pl.j[mask], pl.d[mask], pl.r[mask]
         indptr, indices, pii, pij, pji, pjj = _structure(n, i, j)
         nb = indices.shape[0]
-        dFU = np.zeros((nb, 6, 6))
-        dFE = np.zeros((nb, 6, 5))
-        dSU = np.zeros((nb, 5, 6))
-        dSE = np.zeros((nb, 5, 5))
+        dFU, dFE, dSU, dSE = self._buffers(nb, reuse)
         _, lu = _res.interpolants()
         _fill_blocks(
-            d,
-            r,
+            np.ascontiguousarray(d, dtype=np.float64),
+            np.ascontiguousarray(r, dtype=np.float64),
             pii,
             pij,
             pji,
@@ -189,7 +263,7 @@ class NearField:
         )
 
         def bsr(data, R, C):
-            return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C))
+            return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C), copy=False)
 
         return bsr(dFU, 6, 6), bsr(dFE, 6, 5), bsr(dSU, 5, 6), bsr(dSE, 5, 5)
 
