@@ -244,3 +244,27 @@ def test_update_reuses_storage_and_matches_fresh_build():
     z = _spread(14, big, seed=3)
     nf.update(z, big)
     assert np.array_equal(nf.dense(), NearField(z, big).dense())
+
+
+def test_anchor9_extensional_axis_pair_separates_slower_than_affine():
+    """Force- and torque-free spheres on the extensional axis of simple shear separate,
+    but more slowly than the imposed flow carries them (physics.md §9 anchor 9)."""
+    from fsd.tensors import pack
+
+    gamma = 1.0
+    Einf = 0.5 * gamma * (np.outer([1, 0, 0], [0, 1, 0]) + np.outer([0, 1, 0], [1, 0, 0]))
+    d = np.array([1.0, 1.0, 0.0]) / np.sqrt(2.0)
+    box = fsd.Box((40.0, 40.0, 40.0))
+    hindrance = []
+    for s in (2.01, 2.5, 3.5):
+        x = np.array([[5.0, 5.0, 5.0], [5.0, 5.0, 5.0] + s * d])
+        Rtot = D @ np.linalg.inv(rpy_pair_mobility(d, s)) @ D + NearField(x, box).dense()
+        u = np.r_[0:6, 11:17]
+        e = np.r_[6:11, 17:22]
+        # §6: 0 = F^ext = R_FU (U − U∞) + R_FE (−E∞)
+        V = np.linalg.solve(Rtot[np.ix_(u, u)], Rtot[np.ix_(u, e)] @ np.tile(pack(Einf), 2))
+        affine = gamma * (x[1, 1] - x[0, 1]) * np.array([1.0, 0, 0]) @ d  # (U∞2 − U∞1)·d
+        rel = affine + (V[6:9] - V[0:3]) @ d
+        assert 0 < rel < affine, s
+        hindrance.append(1 - rel / affine)
+    assert hindrance[0] > hindrance[1] > hindrance[2] > 0  # stronger near contact
