@@ -96,3 +96,15 @@ def test_reduction_from_a_netcdf_file(rng, tmp_path):
     for name, frame in curves.items():
         tables.write_table(frame, tmp_path / f"{name}.csv")
         assert len(tables.read_table(tmp_path / f"{name}.csv")) == len(frame)
+
+
+def test_passive_rest_run_gives_nan_not_errors(rng):
+    # B2 = 0: Φ_0 = 0, so Φ/Φ_0 is undefined; N1/Π0 still works
+    rest = _run(rng, 0.0, 0.0, pi=0.02, phi_int=0.0, B2=0.0)
+    sheared = _run(rng, 0.4, 0.003, pi=0.02, phi_int=0.0, n1=-0.004, B2=0.0)
+    dfs = [tables.reduce_scalars(ds, t0=0.0, dynamics=False) for ds in (rest, sheared)]
+    out = tables.add_rest_normalisation(tables.wide_table(tables.merge_tables(dfs)))
+    row = out[out["shear_rate"] == 0.4].iloc[0]
+    assert not np.isfinite(row["Phi_over_Phi0"])
+    assert row["N1_over_Pi0"] == pytest.approx(-0.2, rel=0.02)
+    assert row["kind"] == "passive"

@@ -8,7 +8,7 @@ coordinates as columns plus the run parameters.  Both are written as CSV.
 After merging the scalar tables of many runs, :func:`wide_table` gives one row
 per run and :func:`add_rest_normalisation` pairs each sheared run with the
 γ̇ = 0 run of the same (N, φ, B1, B2, τ_r) to add Φ/Φ_0, Φ_ext/Φ_0, Φ_int/Φ_0,
-N1/Π0, N2/Π0 and, for shakers, Pe = γ̇a²/D0.
+N1/Π0, N2/Π0 and, for shakers, Pe = γ̇a²/D0 (Φ ratios only where B2 ≠ 0).
 """
 
 from __future__ import annotations
@@ -216,8 +216,10 @@ def wide_table(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def _ratio(a, sa, b, sb):
-    r = a / b
+    """a/b and its error for independent a, b (NaN/inf where b = 0, e.g. passive Φ_0)."""
     with np.errstate(divide="ignore", invalid="ignore"):
+        a, sa, b, sb = (np.asarray(v, dtype=np.float64) for v in (a, sa, b, sb))
+        r = a / b
         rel = np.sqrt(np.where(a != 0, (sa / a) ** 2, 0.0) + (sb / b) ** 2)
         err = np.where(a != 0, np.abs(r) * rel, np.abs(sa / b))
     return r, err
@@ -252,6 +254,9 @@ def add_rest_normalisation(wide: pd.DataFrame) -> pd.DataFrame:
     for q in ("Phi", "Phi_ext", "Phi_int"):
         if q in merged and "Phi0" in merged:
             r, e = _ratio(merged[q], merged[f"{q}_err"], merged["Phi0"], merged["Phi0_err"])
+            # Φ_0 exists only for active stresslets (B2 ≠ 0); elsewhere the ratio is undefined
+            active = merged["B2"].to_numpy(dtype=float) != 0
+            r, e = np.where(active, r, np.nan), np.where(active, e, np.nan)
             merged[f"{q}_over_Phi0"], merged[f"{q}_over_Phi0_err"] = r, e
     for q in ("N1", "N2"):
         if q in merged and "Pi0" in merged:
