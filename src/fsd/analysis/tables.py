@@ -131,7 +131,12 @@ def reduce_curves(
     sp = acc.shear_plane()
     rr, tt = np.meshgrid(sp["r"], sp["theta"], indexing="ij")
     out["shear_plane"] = pd.DataFrame(
-        {"r": rr.ravel(), "theta_deg": np.degrees(tt).ravel(), "g": sp["g"].ravel()}
+        {
+            "r": rr.ravel(),
+            "theta_deg": np.degrees(tt).ravel(),
+            "g": sp["g"].ravel(),
+            "g_stderr": sp["g_stderr"].ravel(),
+        }
     )
     out["contact_directions"] = _sphere_frame(acc.contact_directions())
     out["orientation"] = _sphere_frame(orientation_distribution(ds, t0, grid=grid))
