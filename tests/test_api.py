@@ -1,0 +1,32 @@
+"""The public API of architecture.md is importable from the top-level package."""
+
+import numpy as np
+
+import fsd
+
+
+def test_public_entry_points():
+    for name in ("Box", "mobility", "resistance_scalars", "solve", "run", "RunConfig"):
+        assert callable(getattr(fsd, name))
+    assert fsd.__version__ != ""
+
+
+def test_resistance_scalars_keys():
+    out = fsd.resistance_scalars(np.array([2.5, 3.0]))
+    assert set(out) == {"exact", "lubrication"}
+    assert {"XA11", "XA12", "ZM12"} <= set(out["exact"])
+    assert len(out["exact"]) == 22
+
+
+def test_mobility_shapes_and_isolated_limit():
+    box = fsd.Box(40.0)
+    x = np.array([[1.0, 2.0, 3.0]])
+    F = np.array([[1.0, 0.0, 0.0]])
+    U, W, E = fsd.mobility(x, box, F, np.zeros((1, 3)), np.zeros((1, 3, 3)))
+    assert U.shape == (1, 3) and W.shape == (1, 3) and E.shape == (1, 3, 3)
+    # Hasimoto: 1 - 2.837297/L + (4 pi/3)/L^3 for a simple cubic array
+    assert abs(U[0, 0] - (1 - 2.8372974795 / 40 + 4 * np.pi / 3 / 40**3)) < 1e-3
+
+
+def test_analysis_subpackage():
+    assert hasattr(fsd.analysis, "block_average")
