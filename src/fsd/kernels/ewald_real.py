@@ -199,7 +199,11 @@ def wave_functions(r, xi, factor=None, kmax=None):
 
 
 class RealSpaceTable:
-    """Cubic-Hermite table of the wave-part functions on [0, rmax]."""
+    """Cubic-Hermite table of the wave-part functions on [0, rmax].
+
+    ``tab[i, w, f, 0]`` is function f of weight w at r = i h, ``tab[i, w, f, 1]`` its
+    r-derivative.
+    """
 
     def __init__(self, xi, rmax, h=None):
         self.xi = float(xi)
@@ -218,7 +222,8 @@ class RealSpaceTable:
         nxt[:, 3] = extra[:, 0]
         nxt[:, 7] = extra[:, 1]
         tab[..., 1] = r[None, None, :] * nxt
-        self.tab = np.ascontiguousarray(tab)
+        # layout (r node, weight, function, value/slope): one node is contiguous
+        self.tab = np.ascontiguousarray(tab.transpose(2, 0, 1, 3))
 
 
 def _extra_orders(r, xi):
@@ -242,10 +247,10 @@ def _extra_orders(r, xi):
 # --------------------------------------------------------------------------
 @njit(cache=True)
 def _herm(tab, iw, f, idx, t, h):
-    y0 = tab[iw, f, idx, 0]
-    y1 = tab[iw, f, idx + 1, 0]
-    d0 = tab[iw, f, idx, 1] * h
-    d1 = tab[iw, f, idx + 1, 1] * h
+    y0 = tab[idx, iw, f, 0]
+    y1 = tab[idx + 1, iw, f, 0]
+    d0 = tab[idx, iw, f, 1] * h
+    d1 = tab[idx + 1, iw, f, 1] * h
     t2 = t * t
     t3 = t2 * t
     return (
@@ -253,6 +258,16 @@ def _herm(tab, iw, f, idx, t, h):
         + (t3 - 2.0 * t2 + t) * d0
         + (-2.0 * t3 + 3.0 * t2) * y1
         + (t3 - t2) * d1
+    )
+
+
+@njit(cache=True, inline="always")
+def _herm4(tab, idx, iw, f, c00, c10, c01, c11):
+    return (
+        c00 * tab[idx, iw, f, 0]
+        + c10 * tab[idx, iw, f, 1]
+        + c01 * tab[idx + 1, iw, f, 0]
+        + c11 * tab[idx + 1, iw, f, 1]
     )
 
 
@@ -266,20 +281,26 @@ def real_functions(r, tab, h, out):
     s = r / h
     idx = int(s)
     t = s - idx
+    t2 = t * t
+    t3 = t2 * t
+    c00 = 2.0 * t3 - 3.0 * t2 + 1.0
+    c10 = (t3 - 2.0 * t2 + t) * h
+    c01 = -2.0 * t3 + 3.0 * t2
+    c11 = (t3 - t2) * h
     a0, b0, _, _, _, _ = rpy_w1(r)
-    out[0] = a0 - _herm(tab, 0, 0, idx, t, h)
-    out[1] = b0 - _herm(tab, 0, 4, idx, t, h)
+    out[0] = a0 - _herm4(tab, idx, 0, 0, c00, c10, c01, c11)
+    out[1] = b0 - _herm4(tab, idx, 0, 4, c00, c10, c01, c11)
     a0, b0, a1, b1, _, _ = rpy_w2(r)
-    out[2] = a0 - _herm(tab, 1, 0, idx, t, h)
-    out[3] = b0 - _herm(tab, 1, 4, idx, t, h)
-    out[4] = a1 - _herm(tab, 1, 1, idx, t, h)
-    out[5] = b1 - _herm(tab, 1, 5, idx, t, h)
+    out[2] = a0 - _herm4(tab, idx, 1, 0, c00, c10, c01, c11)
+    out[3] = b0 - _herm4(tab, idx, 1, 4, c00, c10, c01, c11)
+    out[4] = a1 - _herm4(tab, idx, 1, 1, c00, c10, c01, c11)
+    out[5] = b1 - _herm4(tab, idx, 1, 5, c00, c10, c01, c11)
     _, b0, a1, b1, a2, b2 = rpy_w3(r)
-    out[6] = b0 - _herm(tab, 2, 4, idx, t, h)
-    out[7] = a1 - _herm(tab, 2, 1, idx, t, h)
-    out[8] = b1 - _herm(tab, 2, 5, idx, t, h)
-    out[9] = a2 - _herm(tab, 2, 2, idx, t, h)
-    out[10] = b2 - _herm(tab, 2, 6, idx, t, h)
+    out[6] = b0 - _herm4(tab, idx, 2, 4, c00, c10, c01, c11)
+    out[7] = a1 - _herm4(tab, idx, 2, 1, c00, c10, c01, c11)
+    out[8] = b1 - _herm4(tab, idx, 2, 5, c00, c10, c01, c11)
+    out[9] = a2 - _herm4(tab, idx, 2, 2, c00, c10, c01, c11)
+    out[10] = b2 - _herm4(tab, idx, 2, 6, c00, c10, c01, c11)
 
 
 @njit(cache=True)
@@ -293,35 +314,54 @@ def _pair_apply(x, fn, F, D, U, G, sgn):
               + β1 (x_b (Dx)_a + δ_ab xDx + x_b (xD)_a + x_a (Dx)_b) + β D_ba]
     (tr D = 0 is used), with each scalar from its own weight.
     """
-    x0 = sgn * x[0]
-    x1 = sgn * x[1]
-    x2 = sgn * x[2]
+    _apply_one(sgn * x[0], sgn * x[1], sgn * x[2], fn, F[None], D[None], 0, U[None], G[None], 0)
+
+
+@njit(cache=True, inline="always")
+def _apply_one(x0, x1, x2, fn, F, D, j, U, G, i):
+    """_pair_apply on rows: source j of (F, D), receiver i of (U, G)."""
     xs = (x0, x1, x2)
-    xF = x0 * F[0] + x1 * F[1] + x2 * F[2]
-    xD = np.empty(3)
-    Dx = np.empty(3)
-    for a in range(3):
-        xD[a] = x0 * D[0, a] + x1 * D[1, a] + x2 * D[2, a]
-        Dx[a] = D[a, 0] * x0 + D[a, 1] * x1 + D[a, 2] * x2
+    f0, f1, f2 = F[j, 0], F[j, 1], F[j, 2]
+    Fs = (f0, f1, f2)
+    xF = x0 * f0 + x1 * f1 + x2 * f2
+    d00, d01, d02 = D[j, 0, 0], D[j, 0, 1], D[j, 0, 2]
+    d10, d11, d12 = D[j, 1, 0], D[j, 1, 1], D[j, 1, 2]
+    d20, d21, d22 = D[j, 2, 0], D[j, 2, 1], D[j, 2, 2]
+    xD = (
+        x0 * d00 + x1 * d10 + x2 * d20,
+        x0 * d01 + x1 * d11 + x2 * d21,
+        x0 * d02 + x1 * d12 + x2 * d22,
+    )
+    Dx = (
+        d00 * x0 + d01 * x1 + d02 * x2,
+        d10 * x0 + d11 * x1 + d12 * x2,
+        d20 * x0 + d21 * x1 + d22 * x2,
+    )
     xDx = x0 * Dx[0] + x1 * Dx[1] + x2 * Dx[2]
     a_1, b_1 = fn[0], fn[1]
     b_2, a1_2, b1_2 = fn[3], fn[4], fn[5]  # fn[2] (α of w2) is not needed
     b_3, a1_3, b1_3, a2_3, b2_3 = fn[6], fn[7], fn[8], fn[9], fn[10]
+    cU = b_1 * xF - b1_2 * xDx
     for b in range(3):
-        U[b] += a_1 * F[b] + b_1 * xs[b] * xF - (a1_2 * xD[b] + b1_2 * xs[b] * xDx + b_2 * Dx[b])
-    for a in range(3):
-        for b in range(3):
-            g = a1_2 * xs[a] * F[b] + b1_2 * xs[a] * xs[b] * xF + b_2 * xs[b] * F[a]
-            g -= (
-                a1_3 * D[a, b]
-                + a2_3 * xs[a] * xD[b]
-                + b2_3 * xs[a] * xs[b] * xDx
-                + b1_3 * (xs[b] * Dx[a] + xs[b] * xD[a] + xs[a] * Dx[b])
-                + b_3 * D[b, a]
-            )
-            if a == b:
-                g += b_2 * xF - b1_3 * xDx
-            G[a, b] += g
+        U[i, b] += a_1 * Fs[b] + cU * xs[b] - a1_2 * xD[b] - b_2 * Dx[b]
+    # G_ab = x_a P_b + x_b Q_a − α1 D_ab − β D_ba + δ_ab c_d
+    cF = b1_2 * xF - b2_3 * xDx
+    cd = b_2 * xF - b1_3 * xDx
+    P0 = a1_2 * f0 - a2_3 * xD[0] - b1_3 * Dx[0] + cF * x0
+    P1 = a1_2 * f1 - a2_3 * xD[1] - b1_3 * Dx[1] + cF * x1
+    P2 = a1_2 * f2 - a2_3 * xD[2] - b1_3 * Dx[2] + cF * x2
+    Q0 = b_2 * f0 - b1_3 * (Dx[0] + xD[0])
+    Q1 = b_2 * f1 - b1_3 * (Dx[1] + xD[1])
+    Q2 = b_2 * f2 - b1_3 * (Dx[2] + xD[2])
+    G[i, 0, 0] += x0 * P0 + x0 * Q0 - (a1_3 + b_3) * d00 + cd
+    G[i, 1, 1] += x1 * P1 + x1 * Q1 - (a1_3 + b_3) * d11 + cd
+    G[i, 2, 2] += x2 * P2 + x2 * Q2 - (a1_3 + b_3) * d22 + cd
+    G[i, 0, 1] += x0 * P1 + x1 * Q0 - a1_3 * d01 - b_3 * d10
+    G[i, 1, 0] += x1 * P0 + x0 * Q1 - a1_3 * d10 - b_3 * d01
+    G[i, 0, 2] += x0 * P2 + x2 * Q0 - a1_3 * d02 - b_3 * d20
+    G[i, 2, 0] += x2 * P0 + x0 * Q2 - a1_3 * d20 - b_3 * d02
+    G[i, 1, 2] += x1 * P2 + x2 * Q1 - a1_3 * d12 - b_3 * d21
+    G[i, 2, 1] += x2 * P1 + x1 * Q2 - a1_3 * d21 - b_3 * d12
 
 
 @njit(cache=True)
@@ -379,8 +419,9 @@ def real_space_sum(pi, pj, d, r, F, D, tab, h, U, G):
         i = pi[p]
         j = pj[p]
         real_functions(r[p], tab, h, fn)
-        _pair_apply(d[p], fn, F[j], D[j], U[i], G[i], -1.0)
-        _pair_apply(d[p], fn, F[i], D[i], U[j], G[j], 1.0)
+        x0, x1, x2 = d[p, 0], d[p, 1], d[p, 2]
+        _apply_one(-x0, -x1, -x2, fn, F, D, j, U, G, i)
+        _apply_one(x0, x1, x2, fn, F, D, i, U, G, j)
 
 
 @njit(cache=True)

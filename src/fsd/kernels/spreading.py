@@ -60,6 +60,7 @@ def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
     P = gy.shape[1]
     N1, N2, N3 = grid.shape[1], grid.shape[2], grid.shape[3]
     for p in range(n):
+        k3 = start[p, 2] % N3
         f0, f1, f2 = F[p, 0], F[p, 1], F[p, 2]
         for m2 in range(P):
             i2 = (start[p, 1] + m2) % N2
@@ -74,7 +75,9 @@ def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
                 a1 = kappa * (dx * D[p, 0, 1] + dy * D[p, 1, 1])
                 a2 = kappa * (dx * D[p, 0, 2] + dy * D[p, 1, 2])
                 for m3 in range(P):
-                    i3 = (start[p, 2] + m3) % N3
+                    i3 = k3 + m3
+                    if i3 >= N3:
+                        i3 -= N3
                     w = w12 * gz[p, m3]
                     dz = kappa * (m3 - u[p, 2]) * hz
                     grid[0, i1, i2, i3] += w * f0
@@ -92,6 +95,7 @@ def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, d
     P = gy.shape[1]
     N1, N2, N3 = grid.shape[1], grid.shape[2], grid.shape[3]
     for p in range(n):
+        k3 = start[p, 2] % N3
         c0 = 0.0
         c1 = 0.0
         c2 = 0.0
@@ -114,7 +118,9 @@ def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, d
                 v1 = 0.0
                 v2 = 0.0
                 for m3 in range(P):
-                    i3 = (start[p, 2] + m3) % N3
+                    i3 = k3 + m3
+                    if i3 >= N3:
+                        i3 -= N3
                     w = gz[p, m3]
                     dz = (m3 - u[p, 2]) * hz
                     s0 += w * grid[0, i1, i2, i3]

@@ -27,16 +27,26 @@ TILT_MAX = 0.5
 #: Safety margins on the Gaussian support (measured against direct Ewald).
 M_MARGIN = 100.0
 P_EXTRA = 0
+S_MARGIN = 3.0
 
 
-@functools.lru_cache(maxsize=16)
-def _table(xi: float, nmax: int) -> er.RealSpaceTable:
-    return er.RealSpaceTable(xi, nmax / xi)
+_TABLES: dict = {}
 
 
 def real_space_table(xi: float, rmax: float) -> er.RealSpaceTable:
-    """Cached wave-part table for ξ covering [0, rmax] (at least)."""
-    return _table(float(xi), int(math.ceil(rmax * xi)) + 1)
+    """Wave-part table for ξ covering [0, rmax] (at least), cached per ξ.
+
+    A cached table with the same ξ and a larger range is reused.
+    """
+    xi = float(xi)
+    tab = _TABLES.get(xi)
+    if tab is None or tab.rmax < rmax:
+        if len(_TABLES) >= 16:
+            _TABLES.pop(next(iter(_TABLES)))
+        # round the range up so that nearby requests share one table
+        tab = er.RealSpaceTable(xi, (math.ceil(rmax * xi) + 1.0) / xi)
+        _TABLES[xi] = tab
+    return tab
 
 
 def real_space_cutoff(xi: float, tol: float) -> float:
@@ -115,13 +125,15 @@ class PSEParameters:
         grid = tuple(fft_size(math.ceil(k_max * a[d] / math.pi + 1.0)) for d in range(3))
         # Gaussian width and support.  The stencil rows follow the tilt
         # (kernels/spreading.py), so the tilt factor λ of physics.md §5 is 1.
-        # Truncation: erfc(m/√2) ≤ ε/c, c = 100 (ln ε / ln 10⁻³)⁴ below 10⁻³.  Grid quadrature of the Gaussians:
+        # Truncation: erfc(m/√2) ≤ ε/c, c = 100 (ln ε / ln 10⁻³)⁶ below 10⁻³.  Grid quadrature of the Gaussians:
         # its error, measured against direct Ewald, is ≈ 5 exp(−16 (σ/h)²), so
-        # σ/h = √((−ln ε + 2.7)/16).  Then P = ⌈2 m σ/h⌉, w = P h/2, η = (2w/m)² ξ².
-        margin = M_MARGIN * max(1.0, lt / math.log(1e3)) ** 4
+        # σ/h ≥ √((−ln ε + 3)/16).  Then P = ⌈2 m σ/h⌉, w = P h/2, η = (2w/m)² ξ².
+        margin = M_MARGIN * max(1.0, lt / math.log(1e3)) ** 6
         m_min = math.sqrt(2.0) * _erfcinv(tol / margin)
-        s_h = math.sqrt((lt + 2.7) / 16.0)
+        s_h = math.sqrt((lt + S_MARGIN) / 16.0)
         P = int(math.ceil(2.0 * m_min * s_h)) + P_EXTRA
+        # share the slack of rounding P up between width and truncation
+        s_h *= math.sqrt(P / (2.0 * m_min * s_h))
         while True:
             h = max(box.L[d] / grid[d] for d in range(3))
             sigma = s_h * h
@@ -150,10 +162,11 @@ def choose_xi(box, n: int, tol: float) -> float:
     xis = np.geomspace(0.1, 4.0, 200)
     # r_cut ξ ≈ √(−ln ε) + 1.4 (ξ − 1/4): a fit to real_space_cutoff
     rc = (math.sqrt(lt) + 1.4 * np.maximum(xis - 0.25, 0.0)) / xis
-    real = 60e-9 * n * dens * (4.0 * math.pi / 3.0) * rc**3
+    # ~100 ns per pair image (both directions); 12 FFTs at ~0.4 ns per point·log2
+    real = 50e-9 * n * dens * (4.0 * math.pi / 3.0) * rc**3
     kmax = 2.0 * math.sqrt(lt) * xis + 1.0
     ng = 1.12 * V * (kmax / math.pi) ** 3
-    grid = 12 * 2.5e-9 * ng * np.log2(np.maximum(ng, 2.0)) + 8e-9 * ng * 6
+    grid = 12 * 0.4e-9 * ng * np.log2(np.maximum(ng, 2.0)) + 4e-9 * ng
     xi = float(xis[np.argmin(real + grid)])
     # smallest width over all tilts |δ| ≤ 1/2, so that ξ (and the grid) do not
     # change as the Lees–Edwards tilt advances
@@ -251,6 +264,10 @@ class FarFieldMobility:
         self._kappa = 1.0 / p.sigma**2
         s = box.fractional(x)
         n, P = self.n, p.P
+        # visit particles in grid order (memory locality of spreading)
+        cell = np.floor(s * np.array(p.grid)).astype(np.int64)
+        self._perm = np.lexsort((cell[:, 2], cell[:, 1], cell[:, 0]))
+        s = np.ascontiguousarray(s[self._perm])
         self._start = np.empty((n, 3), dtype=np.int64)
         self._u = np.empty((n, 3))
         self._start1 = np.empty((n, P), dtype=np.int64)
@@ -296,7 +313,8 @@ class FarFieldMobility:
         er.sources(y, self._basis, F, D)
         grid = self._rarr
         grid[...] = 0.0
-        sp.spread(F, D, *self._stencil, *self._h,
+        perm = self._perm
+        sp.spread(F[perm], D[perm], *self._stencil, *self._h,
                   self._kappa, grid)  # fmt: skip
         t1 = time.perf_counter()
         self._fwd.execute()
@@ -305,10 +323,14 @@ class FarFieldMobility:
         t3 = time.perf_counter()
         self._bwd.execute()
         t4 = time.perf_counter()
+        Up = np.empty((n, 3))
+        Gp = np.empty((n, 3, 3))
+        sp.interpolate(grid, *self._stencil, *self._h,
+                       self._kappa, self._dV, Up, Gp)  # fmt: skip
         U = np.empty((n, 3))
         G = np.empty((n, 3, 3))
-        sp.interpolate(grid, *self._stencil, *self._h,
-                       self._kappa, self._dV, U, G)  # fmt: skip
+        U[perm] = Up
+        G[perm] = Gp
         t5 = time.perf_counter()
         tab = self.table
         er.real_space_sum(self._pi, self._pj, self._pd, self._pr, F, D, tab.tab, tab.h, U, G)

@@ -1,0 +1,234 @@
+"""PSE far-field FTS mobility against independent numbers.
+
+References: Hasimoto (J. Fluid Mech. 5, 317, 1959) for the periodic single
+sphere; the direct Ewald sum of ``fsd.operators.ewald_direct`` (explicit
+wavevectors, no grid); the unbounded RPY pair mobility of ``fsd.kernels.rpy``
+(Durlofsky, Brady & Bossis 1987 far-field forms); sign anchors 7 and 8 of
+``physics.md`` §9 (Stokeslet vorticity and the induced stresslet).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import fsd.operators.farfield as ff
+from fsd import Box, tensors
+from fsd.operators.ewald_direct import DirectEwald
+
+HASIMOTO = 2.8372974795
+
+
+def _rand_sym_traceless(rng, n):
+    return tensors.unpack(rng.standard_normal((n, 5)))
+
+
+def _rel(a, b):
+    return np.linalg.norm(a - b) / np.linalg.norm(b)
+
+
+@pytest.fixture(scope="module")
+def config():
+    rng = np.random.default_rng(5)
+    n = 30
+    L = (n * 4 * math.pi / 3 / 0.15) ** (1 / 3)
+    return rng.uniform(0, L, (n, 3)), L
+
+
+@pytest.fixture(scope="module")
+def direct(config):
+    x, L = config
+    cache = {}
+
+    def get(tilt, wrap=True):
+        key = (tilt, wrap)
+        if key not in cache:
+            cache[key] = DirectEwald(x, Box((L, L, L), tilt, wrap=wrap)).matrix
+        return cache[key]
+
+    return get
+
+
+@pytest.mark.parametrize("L", [6.0, 9.0, 13.0])
+def test_hasimoto_single_sphere(L):
+    """1 − 2.8373 (a/L) + (4π/3)(a/L)³ and (3/4)(1 − (4π/3)(a/L)³)."""
+    box = Box((L, L, L))
+    ut = 1 - HASIMOTO / L + 4 * math.pi / 3 / L**3
+    ur = 0.75 * (1 - 4 * math.pi / 3 / L**3)
+    x = np.array([[0.3, 1.7, 2.2]])
+    for tol, atol in ((1e-8, 1e-6), (1e-3, 1e-3)):
+        op = ff.FarFieldMobility(x, box, tol=tol)
+        M = np.column_stack([op.matvec(e) for e in np.eye(11)])
+        np.testing.assert_allclose(np.diag(M)[:3], ut, rtol=0, atol=atol)
+        np.testing.assert_allclose(np.diag(M)[3:6], ur, rtol=0, atol=atol)
+
+
+@pytest.mark.parametrize("tilt,wrap", [(0.0, True), (0.3, True), (-0.5, True), (0.5, False)])
+def test_pse_matches_direct_ewald(config, direct, tilt, wrap):
+    """Relative error over all outputs below ε, random F, L, S, at four tilts."""
+    x, L = config
+    box = Box((L, L, L), tilt, wrap=wrap)
+    M = direct(tilt, wrap)
+    rng = np.random.default_rng(1)
+    op = ff.FarFieldMobility(x, box, tol=1e-3)
+    for _ in range(2):
+        y = rng.standard_normal(11 * len(x))
+        assert _rel(op.matvec(y), M @ y) < 1e-3
+
+
+def test_tilt_plus_half_equals_minus_half(config, direct):
+    x, L = config
+    rng = np.random.default_rng(2)
+    F, T, S = rng.standard_normal((len(x), 3)), rng.standard_normal((len(x), 3)), None
+    S = _rand_sym_traceless(rng, len(x))
+    tol = 1e-4
+    a = ff.mobility(x, Box((L, L, L), -0.5), F, T, S, tol=tol)
+    b = ff.mobility(x, Box((L, L, L), 0.5, wrap=False), F, T, S, tol=tol)
+    for u, v in zip(a, b):
+        assert _rel(u, v) < tol
+    assert np.abs(direct(-0.5) - direct(0.5, False)).max() < 1e-9
+
+
+def test_error_sweep(config, direct):
+    """For ε = 1e-2 … 1e-8 the error against direct Ewald stays below 2ε."""
+    x, L = config
+    box = Box((L, L, L), 0.3)
+    M = direct(0.3)
+    y = np.random.default_rng(3).standard_normal(11 * len(x))
+    ref = M @ y
+    for tol in (1e-2, 1e-3, 1e-4, 1e-6, 1e-8):
+        err = _rel(ff.FarFieldMobility(x, box, tol=tol).matvec(y), ref)
+        assert err < 2 * tol, (tol, err)
+
+
+def test_xi_independence(config):
+    x, L = config
+    box = Box((L, L, L), -0.2)
+    y = np.random.default_rng(4).standard_normal(11 * len(x))
+    tol = 1e-4
+    outs = [ff.FarFieldMobility(x, box, tol=tol, xi=xi).matvec(y) for xi in (0.6, 0.8, 1.1)]
+    assert _rel(outs[1], outs[0]) < tol
+    assert _rel(outs[2], outs[0]) < tol
+
+
+def test_symmetry_and_reuse(config):
+    """x·(M y) = y·(M x) to within ε; repeated applies give identical results."""
+    x, L = config
+    op = ff.FarFieldMobility(x, Box((L, L, L), 0.4), tol=1e-4)
+    rng = np.random.default_rng(6)
+    a, b = rng.standard_normal((2, 11 * len(x)))
+    Ma, Mb = op.matvec(a), op.matvec(b)
+    assert abs(a @ Mb - b @ Ma) < 1e-4 * np.linalg.norm(a) * np.linalg.norm(Mb)
+    np.testing.assert_array_equal(op.matvec(a), Ma)
+
+
+def test_dense_pse_positive_definite():
+    """The dense PSE matrix (N = 6) is symmetric and positive definite."""
+    rng = np.random.default_rng(7)
+    L = 7.0
+    x = rng.uniform(0, L, (6, 3))
+    op = ff.FarFieldMobility(x, Box((L, L, L), 0.25), tol=1e-6)
+    M = np.column_stack([op.matvec(e) for e in np.eye(66)])
+    assert np.abs(M - M.T).max() < 1e-6
+    assert np.linalg.eigvalsh(0.5 * (M + M.T)).min() > 0
+
+
+def test_translation_invariance(config):
+    x, L = config
+    box = Box((L, L, L), 0.3)
+    rng = np.random.default_rng(8)
+    y = rng.standard_normal(11 * len(x))
+    tol = 1e-4
+    a = ff.FarFieldMobility(x, box, tol=tol).matvec(y)
+    b = ff.FarFieldMobility(x + np.array([1.234, -3.21, 7.7]), box, tol=tol).matvec(y)
+    assert _rel(b, a) < tol
+
+
+def test_overlapping_pairs_spd_and_match_direct():
+    """Pairs at r < 2 use the regularised RPY: SPD, and PSE = direct Ewald."""
+    L = 9.0
+    x = np.array(
+        [[1.0, 1.0, 1.0], [2.2, 1.0, 1.0], [1.0, 2.5, 1.3], [5.0, 5.0, 5.0], [5.3, 5.4, 5.2]]
+    )
+    box = Box((L, L, L), 0.1)
+    M = DirectEwald(x, box).matrix
+    assert np.linalg.eigvalsh(M).min() > 0
+    y = np.random.default_rng(9).standard_normal(11 * len(x))
+    assert _rel(ff.FarFieldMobility(x, box, tol=1e-5).matvec(y), M @ y) < 1e-5
+
+
+def _pair_matrix(s, d, L, tol=1e-8):
+    x = np.array([[0.0, 0.0, 0.0], s * d]) + 0.5 * L
+    op = ff.FarFieldMobility(x, Box((L, L, L)), tol=tol)
+    return np.column_stack([op.matvec(e) for e in np.eye(22)])
+
+
+def test_far_pair_reproduces_unbounded_rpy():
+    """A pair far from its images = unbounded RPY FTS mobility + image corrections.
+
+    The leading image correction is the uniform Hasimoto term −2.8373/L on the
+    translational blocks (self and cross, the latter up to O(s²/L³)); every
+    remaining difference is bounded by 20 (1 + s²)/L³.
+    """
+    rpy = pytest.importorskip("fsd.kernels.rpy")
+    d = np.array([0.48, -0.6, 0.64])
+    d /= np.linalg.norm(d)
+    s, L = 3.0, 40.0
+    M = _pair_matrix(s, d, L)
+    R = rpy.rpy_pair_mobility(d, s)
+    corr = np.zeros((22, 22))
+    for i in (0, 11):
+        for j in (0, 11):
+            corr[i : i + 3, j : j + 3] = -HASIMOTO / L * np.eye(3)
+    diff = M - R - corr
+    assert np.abs(diff).max() < 20 * (1 + s * s) / L**3
+    # the image term itself is resolved (the test could see a wrong 1/L term)
+    assert np.abs(M - R).max() > 0.5 * HASIMOTO / L
+
+
+def test_anchor7_stokeslet_vorticity_and_anchor8_stresslet():
+    """Ω2 = (3/4)(F × d)/s²; E2 = −(3/4)(d·F)(I − 3dd)/s², so S2 = (5/6)(d·F)(I − 3dd)/s²."""
+    d = np.array([0.0, 1.0, 0.0])
+    s, L = 12.0, 120.0
+    x = np.array([[0.0, 0.0, 0.0], s * d]) + 0.5 * L
+    box = Box((L, L, L))
+    F = np.zeros((2, 3))
+    F[0] = [0.7, 0.4, -0.2]
+    zero = np.zeros((2, 3))
+    U, W, E = ff.mobility(x, box, F, zero, np.zeros((2, 3, 3)), tol=1e-8)
+    np.testing.assert_allclose(W[1], 0.75 * np.cross(F[0], d) / s**2, rtol=1e-2, atol=1e-6)
+    dd = np.outer(d, d)
+    E2 = -0.75 * (d @ F[0]) * (np.eye(3) - 3 * dd) / s**2
+    np.testing.assert_allclose(E[1], E2, rtol=0, atol=0.03 * np.abs(E2).max())
+    # the force-free rigid sphere 2 cancels it with S2 = −(10/9) E2 (self block 9/10)
+    S2 = -E[1] / 0.9
+    assert S2[1, 1] == pytest.approx(-(5 / 3) * F[0, 1] / s**2, rel=0.03)
+    assert S2[1, 1] < 0  # F along +d: compressive along the line of centres
+
+
+def test_api_shapes_and_symmetric_traceless_output():
+    L = 8.0
+    rng = np.random.default_rng(10)
+    x = rng.uniform(0, L, (4, 3))
+    S = _rand_sym_traceless(rng, 4)
+    U, W, E = ff.mobility(x, Box((L, L, L)), rng.standard_normal((4, 3)), np.zeros((4, 3)), S)
+    assert U.shape == (4, 3) and W.shape == (4, 3) and E.shape == (4, 3, 3)
+    np.testing.assert_allclose(E, np.swapaxes(E, 1, 2), atol=1e-14)
+    np.testing.assert_allclose(np.trace(E, axis1=1, axis2=2), 0.0, atol=1e-14)
+
+
+def test_parameter_rules():
+    """Grid sizes are 2^a 3^b 5^c and cover |k| ≤ k_max at any tilt; η < 1."""
+    box = Box((10.0, 10.0, 12.0), 0.2)
+    for tol in (1e-2, 1e-4, 1e-6):
+        p = ff.PSEParameters.from_tolerance(box, tol, 0.7)
+        for g in p.grid:
+            m = g
+            for q in (2, 3, 5):
+                while m % q == 0:
+                    m //= q
+            assert m == 1
+        assert p.grid[0] >= p.k_max * 10.0 / math.pi
+        assert p.grid[1] >= p.k_max * 10.0 * math.sqrt(1.25) / math.pi
+        assert 0 < p.eta < 1
+        assert p.r_cut >= math.sqrt(-math.log(tol)) / 0.7
