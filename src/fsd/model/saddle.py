@@ -126,9 +126,11 @@ class SaddlePointSolver:
             count[0] += 1
 
         if self.precondition:
-            op = LinearOperator((self.size,) * 2, matvec=lambda w: self.matvec(self.precond(w)))
-        else:
-            op = LinearOperator((self.size,) * 2, matvec=self.matvec)
+            op = LinearOperator(
+                (self.size,) * 2, matvec=lambda w: self.matvec(self.precond(w)), dtype=np.float64
+            )
+        else:  # dtype given: scipy would otherwise probe with one extra product
+            op = LinearOperator((self.size,) * 2, matvec=self.matvec, dtype=np.float64)
         w, info = gmres(
             op,
             r0,
