@@ -177,7 +177,7 @@ def test_nan_stops_with_a_clear_message(tmp_path, monkeypatch):
 
 
 def test_bad_input_leaves_no_output(tmp_path):
-    for bad in ({**BASE, "phi": 0.9}, {**BASE, "N": 1}, {**BASE, "integrator": "heun"}):
+    for bad in ({**BASE, "phi": 0.9}, {**BASE, "N": 1}, {**BASE, "integrator": "rk4"}):
         with pytest.raises(ConfigError):
             run(bad, tmp_path / "x" / "bad.nc")
     assert not (tmp_path / "x").exists()

@@ -40,3 +40,63 @@ def euler_maruyama(x, xu, p, U, Omega, noise, dt: float):
     are the wrapped and unwrapped positions (wrapping is the caller's).
     """
     return x + U * dt, xu + U * dt, rotate(p, Omega + noise, dt)
+
+
+def image_velocity_shift(x_unwrapped, x_wrapped, shear_rate: float):
+    """Velocity to add to a lab-frame velocity evaluated at a wrapped position.
+
+    Under Lees–Edwards the image one period up in y moves faster by γ̇Ly in x,
+    so U∞ at the wrapped position differs from U∞ at the continuous position
+    by γ̇ (y_wrapped - y_unwrapped) e_x.  Adding the returned shift makes a
+    predictor velocity continuous with the velocity at the start of the step
+    (physics.md §2: U∞ = γ̇ y e_x).
+    """
+    shift = np.zeros_like(np.asarray(x_wrapped, dtype=np.float64))
+    shift[:, 0] = shear_rate * (np.asarray(x_unwrapped)[:, 1] - np.asarray(x_wrapped)[:, 1])
+    return shift
+
+
+def heun_corrector(x, xu, p, U0, Omega0, U1, Omega1, noise, dt: float):
+    """The Heun (trapezoidal predictor–corrector) update from the start of the step.
+
+    ``U1``/``Omega1`` are the velocities at the Euler predictor, already made
+    continuous with ``U0`` (``image_velocity_shift``).  The same noise
+    angular velocity is used in predictor and corrector: for noise that is
+    additive in the angular velocity this is the Stratonovich-consistent Heun
+    scheme, and the rotation stays exact (Rodrigues) and normalised.
+    """
+    Ubar = 0.5 * (U0 + U1)
+    return x + Ubar * dt, xu + Ubar * dt, rotate(p, 0.5 * (Omega0 + Omega1) + noise, dt)
+
+
+def embedded_error(U0, Omega0, U1, Omega1, dt: float) -> float:
+    """Largest difference between the Euler and Heun updates of one step.
+
+    (Δt/2)|U1 - U0| for positions (units of a) and (Δt/2)|Ω1 - Ω0| for the
+    rotation angle (radians); the local error of Euler is O(Δt²), so the step
+    that meets a tolerance τ scales as (τ/err)^(1/2).
+    """
+    du = np.sqrt(np.einsum("ij,ij->i", U1 - U0, U1 - U0)).max(initial=0.0)
+    do = np.sqrt(np.einsum("ij,ij->i", Omega1 - Omega0, Omega1 - Omega0)).max(initial=0.0)
+    return 0.5 * dt * float(max(du, do))
+
+
+def approach_limited_step(pairs, U, shear_rate: float, Ly: float, fraction: float, floor: float):
+    """Largest step with which no close pair approaches by more than ``fraction`` of its gap.
+
+    ``pairs`` is a PairList (``Box.pairs``) of the positions at which the
+    lab-frame velocities ``U`` were evaluated.  The velocity of the image of
+    j is U_j + γ̇ Ly n_y e_x (its lattice vector moves with the tilt), so the
+    rate of change of the centre distance is d̂·(U_j + γ̇Ly n_y e_x - U_i).
+    Gaps below ``floor`` count as ``floor``.  Returns inf if no pair approaches.
+    """
+    if len(pairs) == 0:
+        return np.inf
+    rel = U[pairs.j] - U[pairs.i]
+    rel[:, 0] += shear_rate * Ly * pairs.image[:, 1]
+    closing = -np.einsum("pk,pk->p", rel, pairs.d) / pairs.r
+    gap = np.maximum(pairs.r - 2.0, floor)
+    ok = closing > 0
+    if not ok.any():
+        return np.inf
+    return float(np.min(fraction * gap[ok] / closing[ok]))

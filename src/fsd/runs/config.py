@@ -79,6 +79,34 @@ class Output(_Strict):
     checkpoint_every: int = Field(1000, ge=1, description="steps between checkpoints")
 
 
+class Adaptive(_Strict):
+    """Step control of ``integrator: adaptive`` (``fsd.runs.driver``, module docstring).
+
+    Each step is a Heun predictor-corrector whose embedded Euler error (the
+    difference of the Euler and Heun updates, (Δt/2)|U_pred - U_0|, in units
+    of a for positions and radians for orientations) must stay below
+    ``tolerance``; no close pair may approach by more than ``gap_fraction`` of
+    its surface gap in one step.  A failed step (solver failure, NaN, overlap
+    beyond max_overlap, error too large) is retried with a smaller step.
+    """
+
+    dt_min: float = Field(1e-5, gt=0, allow_inf_nan=False, description="floor of the step")
+    dt_max: float = Field(0.05, gt=0, allow_inf_nan=False, description="ceiling of the step")
+    tolerance: float = Field(
+        1e-3, gt=0, allow_inf_nan=False, description="embedded error per step (a, radians)"
+    )
+    gap_fraction: float = Field(
+        0.25, gt=0, le=1.0, allow_inf_nan=False, description="largest approach / gap per step"
+    )
+    max_retries: int = Field(8, ge=0, le=100, description="retries of one step before stopping")
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if self.dt_min > self.dt_max:
+            raise ValueError(f"adaptive.dt_min = {self.dt_min} exceeds dt_max = {self.dt_max}")
+        return self
+
+
 class Initial(_Strict):
     """Initial configuration: a random packing (``fsd.runs.packing``)."""
 
@@ -96,7 +124,13 @@ class RunConfig(_Strict):
     model: Literal["none", "farfield", "fsd"] = "fsd"
     tolerance: float = Field(1e-3, gt=0, lt=1, description="Ewald and GMRES relative tolerance")
     integrator: Literal["euler", "heun", "adaptive"] = "euler"
-    dt: float = Field(1e-3, gt=0, allow_inf_nan=False, description="time step")
+    dt: float = Field(
+        1e-3,
+        gt=0,
+        allow_inf_nan=False,
+        description="time step (adaptive: first step and unit of the output cadence)",
+    )
+    adaptive: Adaptive = Adaptive()
     t_end: float = Field(10.0, gt=0, allow_inf_nan=False, description="end time")
     output: Output = Output()
     initial: Initial = Initial()
@@ -109,6 +143,12 @@ class RunConfig(_Strict):
     def _consistent(self):
         if self.dt > self.t_end:
             raise ValueError(f"dt = {self.dt} exceeds t_end = {self.t_end}")
+        a = self.adaptive
+        if self.integrator == "adaptive" and not a.dt_min <= self.dt <= a.dt_max:
+            raise ValueError(
+                f"dt = {self.dt} is outside [adaptive.dt_min, adaptive.dt_max] = "
+                f"[{a.dt_min}, {a.dt_max}]"
+            )
         return self
 
     @property
@@ -134,6 +174,11 @@ class RunConfig(_Strict):
             "tolerance": self.tolerance,
             "integrator": self.integrator,
             "dt": self.dt,
+            "adaptive_dt_min": self.adaptive.dt_min,
+            "adaptive_dt_max": self.adaptive.dt_max,
+            "adaptive_tolerance": self.adaptive.tolerance,
+            "adaptive_gap_fraction": self.adaptive.gap_fraction,
+            "adaptive_max_retries": self.adaptive.max_retries,
             "t_end": self.t_end,
             "n_steps": self.n_steps,
             "frame_every": self.output.frame_every,

@@ -9,11 +9,62 @@ moment (even by SIGKILL) resumes from its last checkpoint and produces
 bitwise the same arrays as an uninterrupted run.  When the run ends, the
 segments are assembled into ``<out>`` (again under a temporary name, then
 renamed) and the parts directory is removed.
+
+Integrators (``integrator:`` in the configuration):
+
+- ``euler``: explicit Euler–Maruyama at the fixed step ``dt`` (the paper's
+  scheme); one solve per step.
+- ``heun``: the trapezoidal predictor–corrector at the fixed step ``dt``; two
+  solves per step.  Lees–Edwards consistency ("image lag"): the Euler
+  predictor advances the tilt together with the positions, and the
+  predicted positions are wrapped into the box of the predicted time, so the
+  pair vectors of the predictor solve come from one box state (positions
+  and tilt of t + Δt).  The predictor velocity is evaluated at the wrapped
+  position; a particle that crossed a y face there gets U∞ lower or higher
+  by γ̇Ly, so before averaging with the velocity at the start of the step
+  the shift γ̇(y_unwrapped - y_wrapped) e_x is added back
+  (``fsd.dynamics.integrators.image_velocity_shift``).  Mixing a
+  start-of-step tilt with predicted positions, or averaging velocities of
+  different images, is the image-lag error this avoids.  The same noise
+  increment drives the predictor and the corrector (Stratonovich-consistent
+  for noise additive in the angular velocity).
+- ``adaptive``: the same Heun step with a variable Δt in
+  [adaptive.dt_min, adaptive.dt_max].  Control: (i) the embedded error, the
+  difference of the Euler and Heun updates (Δt/2)max|U_pred - U_0| (and the
+  same for the rotation angle), must not exceed ``adaptive.tolerance``;
+  the next step is Δt·clip(0.9 (tol/err)^(1/2), 0.2, 2); (ii) before the
+  step, no pair within a gap of 0.25 may approach by more than
+  ``adaptive.gap_fraction`` of its gap (gaps floored at 1e-3).  A step whose
+  predictor or end state fails (GMRES failure, NaN, overlap beyond
+  ``max_overlap``) or whose error is too large is retried with a smaller step
+  (half the step, or the error-based step if smaller), at most
+  ``adaptive.max_retries`` times per step and never below dt_min; then the
+  run stops with a RunError.  Each retry is logged (``logging``, logger
+  ``fsd.runs.driver``) and counted in the ``retries`` series.  At the floor a
+  step whose only fault is the error estimate is accepted with a warning.
+  The rotational noise of each attempt is drawn afresh with variance
+  2 d_r/Δt of the attempted step (physics.md §3), so every accepted step
+  has the diffusive variance of its own length.
+
+Time and output cadence: the state carries its time.  For the fixed-step
+integrators t = step·dt exactly as before.  For ``adaptive``, ``dt`` is the
+first step and the unit of the output cadence: samples, frames and
+checkpoints are taken at the times k·series_every·dt, k·frame_every·dt and
+k·checkpoint_every·dt (a step is shortened to land on the next such time,
+and the run ends exactly at t_end), so samples stay uniform in time and the
+block averages of ``fsd.analysis`` apply unchanged.  The ``step`` and
+``sample_step`` variables then count accepted steps, and the ``dt`` series
+holds the length of the step that ended at each sample (the first sample:
+the configured first step).  The controller state (next proposed step,
+retries pending, last step) is in the checkpoint, and the adaptive end-of-step
+evaluation is redone on resume from the warm start it was first computed
+with, so resumed runs are bitwise identical for every integrator.
 """
 
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
 import shutil
@@ -27,7 +78,14 @@ import numpy as np
 from .. import __version__
 from ..box import Box
 from ..dynamics.forces import repulsion
-from ..dynamics.integrators import euler_maruyama, rotational_noise
+from ..dynamics.integrators import (
+    approach_limited_step,
+    embedded_error,
+    euler_maruyama,
+    heun_corrector,
+    image_velocity_shift,
+    rotational_noise,
+)
 from ..dynamics.kinematics import imposed_flow
 from ..model.solve import SolverError, check_model, solve
 from ..tensors import to_pairs
@@ -35,7 +93,12 @@ from . import trajectory
 from .config import ConfigError, RunConfig, dump_config, load_config, validate
 
 ETA = 1.0 / (6.0 * math.pi)
-IMPLEMENTED_INTEGRATORS = ("euler",)
+IMPLEMENTED_INTEGRATORS = ("euler", "heun", "adaptive")
+#: pairs closer than this surface gap take part in the approach limit of ``adaptive``
+GAP_RANGE = 0.25
+GAP_FLOOR = 1e-3
+
+log = logging.getLogger(__name__)
 
 
 class RunError(RuntimeError):
@@ -59,12 +122,28 @@ class RunError(RuntimeError):
 
 @dataclass
 class State:
-    step: int
+    step: int  # accepted steps so far
     x: np.ndarray  # wrapped positions
     xu: np.ndarray  # unwrapped lab-frame positions
     p: np.ndarray  # orientations
     tilt: float
     rng: np.random.Generator
+    time: float = 0.0
+    mark: int = 0  # the last output-grid point reached, in units of dt
+    on_grid: bool = True  # the state sits exactly at time mark*dt
+    dt_next: float = math.nan  # adaptive: the controller's proposed next step
+    last_dt: float = math.nan  # the step that ended in this state
+    retries: int = 0  # rejected attempts since the last sample
+
+
+class _Rejected(Exception):
+    """An adaptive attempt that must be redone with a smaller step."""
+
+    def __init__(self, cause: str, factor: float = 0.5, routine: bool = False):
+        super().__init__(cause)
+        self.cause = cause
+        self.factor = factor
+        self.routine = routine
 
 
 def git_revision() -> str:
@@ -103,25 +182,54 @@ class Simulation:
         s = cfg.squirmer
         self.d_r = s.rotational_diffusivity
         self.gap_cut = cfg.repulsion.gap_cutoff
+        # adaptive: (state, evaluation, warm start it was computed from) of the
+        # end of the last accepted step, reused as the start of the next one
+        self._cache = None
+        self.solves = 0  # hydrodynamic solves done by this object
 
     def box(self, state: State) -> Box:
         return Box(self.L, state.tilt)
 
-    def evaluate(self, state: State):
+    # -- output grid -------------------------------------------------------
+
+    def is_end(self, state: State) -> bool:
+        return state.on_grid and state.mark == self.cfg.n_steps
+
+    def on_cadence(self, state: State, every: int) -> bool:
+        return state.on_grid and state.mark % every == 0
+
+    def _next_mark(self, state: State) -> int:
+        o = self.cfg.output
+        k = state.mark
+        nxt = [(k // c + 1) * c for c in (o.series_every, o.frame_every, o.checkpoint_every)]
+        return min(min(nxt), self.cfg.n_steps)
+
+    def warm_start_to_save(self, state: State):
+        """The warm start a resumed run needs to repeat the next solve exactly."""
+        if self._cache is not None and self._cache[0] is state:
+            return self._cache[2]
+        return self.guess
+
+    # -- one evaluation ------------------------------------------------------
+
+    def evaluate(self, state: State, where: str = ""):
         """Velocities, stresslets and scalars of one state."""
+        if self._cache is not None and self._cache[0] is state:
+            return self._cache[1]
         cfg = self.cfg
         box = self.box(state)
         pf = repulsion(state.x, box, cfg.repulsion.F0, cfg.repulsion.kappa, self.gap_cut)
-        t = state.step * cfg.dt
+        t = state.time
         if pf.min_gap < -cfg.max_overlap:
             raise RunError(
                 state.step,
                 t,
-                f"overlap: surface gap {pf.min_gap:.4g} is below -max_overlap = "
+                f"overlap{where}: surface gap {pf.min_gap:.4g} is below -max_overlap = "
                 f"{-cfg.max_overlap:g}",
                 pf.closest,
             )
         s = cfg.squirmer
+        self.solves += 1
         try:
             sol = solve(
                 state.x,
@@ -142,7 +250,7 @@ class Simulation:
             raise RunError(
                 state.step,
                 t,
-                f"hydrodynamic solve failed after {err.iterations} iterations "
+                f"hydrodynamic solve failed{where} after {err.iterations} iterations "
                 f"(residual {err.residual:.3g}): {err}",
             ) from err
         self.guess = sol.raw
@@ -151,7 +259,9 @@ class Simulation:
         Omega = Oinf[None, :] + sol.Omega
         bad = ~(np.isfinite(U).all(axis=1) & np.isfinite(Omega).all(axis=1))
         if bad.any():
-            raise RunError(state.step, t, "non-finite velocity (NaN or inf)", np.nonzero(bad)[0])
+            raise RunError(
+                state.step, t, f"non-finite velocity (NaN or inf){where}", np.nonzero(bad)[0]
+            )
         total = sol.stress.total
         gd = cfg.shear_rate
         V = box.volume
@@ -170,19 +280,145 @@ class Simulation:
             "min_gap": pf.min_gap,
         }
 
+    # -- steps ---------------------------------------------------------------
+
     def advance(self, state: State, ev) -> State:
+        """The state one (accepted) step later."""
+        if self.cfg.integrator == "adaptive":
+            return self._adaptive(state, ev)
         cfg = self.cfg
         dt = cfg.dt
         noise = rotational_noise(state.rng, state.x.shape[0], self.d_r, dt)
-        x, xu, p = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)
-        new_box = Box(self.L, state.tilt + cfg.shear_rate * dt)  # δ advances at γ̇
-        x = new_box.wrap(x)
+        step = state.step + 1
+        t_new = step * dt  # fixed steps: the time is step * dt, as in the paper
+        if cfg.integrator == "heun":
+            x, xu, p, new_box, _ = self._heun(state, ev, noise, dt, step, t_new)
+        else:
+            x, xu, p = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)
+            new_box = Box(self.L, state.tilt + cfg.shear_rate * dt)  # δ advances at γ̇
+            x = new_box.wrap(x)
+        self._check_positions(x, step, t_new)
+        return State(
+            step, x, xu, p, new_box.tilt, state.rng, t_new, step, True, math.nan, dt, state.retries
+        )
+
+    def _check_positions(self, x, step, t):
         bad = ~np.isfinite(x).all(axis=1)
         if bad.any():
-            raise RunError(
-                state.step + 1, (state.step + 1) * dt, "non-finite position", np.nonzero(bad)[0]
-            )
-        return State(state.step + 1, x, xu, p, new_box.tilt, state.rng)
+            raise RunError(step, t, "non-finite position", np.nonzero(bad)[0])
+
+    def _heun(self, state: State, ev, noise, dt: float, step: int, t_new: float):
+        """Predictor–corrector from ``state``; returns x, xu, p, box, error estimate."""
+        gd = self.cfg.shear_rate
+        new_box = Box(self.L, state.tilt + gd * dt)
+        # Euler predictor, wrapped into the box of the predicted time
+        xp = state.x + ev["U"] * dt
+        self._check_positions(xp, step, t_new)
+        xpw = new_box.wrap(xp)
+        pp = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)[2]
+        pred = State(step, xpw, state.xu, pp, new_box.tilt, state.rng, t_new)
+        ev1 = self.evaluate(pred, " in the predictor")
+        U1 = ev1["U"] + image_velocity_shift(xp, xpw, gd)
+        x, xu, p = heun_corrector(
+            state.x, state.xu, state.p, ev["U"], ev["Omega"], U1, ev1["Omega"], noise, dt
+        )
+        err = embedded_error(ev["U"], ev["Omega"], U1, ev1["Omega"], dt)
+        return new_box.wrap(x), xu, p, new_box, err
+
+    def _adaptive(self, state: State, ev) -> State:
+        cfg = self.cfg
+        a = cfg.adaptive
+        n = state.x.shape[0]
+        box = self.box(state)
+        h_gap = approach_limited_step(
+            box.pairs(state.x, 2.0 + GAP_RANGE),
+            ev["U"],
+            cfg.shear_rate,
+            float(self.L[1]),
+            a.gap_fraction,
+            GAP_FLOOR,
+        )
+        proposal = state.dt_next if math.isfinite(state.dt_next) else cfg.dt
+        h = max(a.dt_min, min(proposal, h_gap, a.dt_max))
+        target = self._next_mark(state)
+        t_target = target * cfg.dt
+        retries = 0
+        step = state.step + 1
+        while True:
+            landing = state.time + h >= t_target - 1e-9 * cfg.dt
+            if landing:
+                h_try, t_new = t_target - state.time, t_target
+            else:
+                h_try, t_new = h, state.time + h
+            noise = rotational_noise(state.rng, n, self.d_r, h_try)
+            g0 = self.guess
+            try:
+                try:
+                    x, xu, p, new_box, err = self._heun(state, ev, noise, h_try, step, t_new)
+                    if err > a.tolerance and h_try > a.dt_min * (1 + 1e-12):
+                        factor = max(0.2, 0.9 * math.sqrt(a.tolerance / err))
+                        raise _Rejected(
+                            f"error estimate {err:.3g} > tolerance {a.tolerance:g}",
+                            factor,
+                            routine=True,
+                        )
+                    new = State(
+                        step,
+                        x,
+                        xu,
+                        p,
+                        new_box.tilt,
+                        state.rng,
+                        t_new,
+                        target if landing else state.mark,
+                        landing,
+                        math.nan,
+                        h_try,
+                        state.retries + retries,
+                    )
+                    g_end = self.guess
+                    ev_new = self.evaluate(new, " at the end of the step")
+                except RunError as e:
+                    raise _Rejected(e.cause) from None
+            except _Rejected as rej:
+                self.guess = g0  # a rejected attempt leaves no trace in the warm start
+                retries += 1
+                # routine error-estimate rejections at INFO, failures at WARNING
+                log.log(
+                    logging.INFO if rej.routine else logging.WARNING,
+                    "step %d (t = %.6g): dt = %.3g rejected (%s); retry %d of %d",
+                    step,
+                    state.time,
+                    h_try,
+                    rej.cause,
+                    retries,
+                    a.max_retries,
+                )
+                if retries > a.max_retries or h_try <= a.dt_min * (1 + 1e-12):
+                    raise RunError(
+                        state.step,
+                        state.time,
+                        f"adaptive step failed {retries} times down to dt = {h_try:.3g} "
+                        f"(dt_min = {a.dt_min:g}); last cause: {rej.cause}",
+                    ) from None
+                h = max(a.dt_min, h_try * min(0.5, rej.factor))
+                continue
+            if err > a.tolerance:
+                log.warning(
+                    "step %d (t = %.6g): accepted at dt_min = %.3g with error %.3g > %g",
+                    step,
+                    state.time,
+                    h_try,
+                    err,
+                    a.tolerance,
+                )
+            grow = 2.0 if err == 0 else min(2.0, max(0.2, 0.9 * math.sqrt(a.tolerance / err)))
+            nxt = h_try * grow
+            if landing and h_try < h:
+                nxt = max(nxt, h)  # a step shortened to land on the grid keeps its size
+            new.dt_next = min(a.dt_max, max(a.dt_min, nxt))
+            self._cache = (new, ev_new, g_end)
+            return new
 
 
 def _empty_buffer():
@@ -271,9 +507,11 @@ class _Runner:
         cfg = self.cfg
         x, p, box = random_packing(cfg.N, cfg.phi, seed=cfg.seed, min_gap=cfg.initial.min_gap)
         rng = np.random.default_rng([cfg.seed, 2])
-        return State(0, box.wrap(x), x.copy(), p, box.tilt, rng), box
+        state = State(0, box.wrap(x), x.copy(), p, box.tilt, rng, 0.0, 0, True, cfg.dt, cfg.dt)
+        return state, box
 
     def _save_checkpoint(self, state: State, n_segments: int, complete: bool = False) -> None:
+        guess = self.sim.warm_start_to_save(state)
         _atomic_savez(
             self.ckpt,
             step=np.int64(state.step),
@@ -281,9 +519,15 @@ class _Runner:
             xu=state.xu,
             p=state.p,
             tilt=np.float64(state.tilt),
+            time=np.float64(state.time),
+            mark=np.int64(state.mark),
+            on_grid=np.bool_(state.on_grid),
+            dt_next=np.float64(state.dt_next),
+            last_dt=np.float64(state.last_dt),
+            retries=np.int64(state.retries),
             L=np.asarray(self.sim.L),
             rng=np.array(json.dumps(state.rng.bit_generator.state)),
-            guess=np.zeros(0) if self.sim.guess is None else self.sim.guess,
+            guess=np.zeros(0) if guess is None else guess,
             n_segments=np.int64(n_segments),
             complete=np.bool_(complete),
             config=np.array(dump_config(self.cfg)),
@@ -300,7 +544,18 @@ class _Runner:
             rng = np.random.default_rng()
             rng.bit_generator.state = json.loads(str(z["rng"]))
             state = State(
-                int(z["step"]), z["x"].copy(), z["xu"].copy(), z["p"].copy(), float(z["tilt"]), rng
+                int(z["step"]),
+                z["x"].copy(),
+                z["xu"].copy(),
+                z["p"].copy(),
+                float(z["tilt"]),
+                rng,
+                float(z["time"]),
+                int(z["mark"]),
+                bool(z["on_grid"]),
+                float(z["dt_next"]),
+                float(z["last_dt"]),
+                int(z["retries"]),
             )
             box = Box(z["L"], state.tilt)
             guess = z["guess"].copy() if z["guess"].size else None
@@ -340,7 +595,8 @@ class _Runner:
         o = cfg.output
         buf = _empty_buffer()
         n = cfg.N
-        bar = tqdm(total=n_steps, initial=state.step, disable=not self.progress, unit="step")
+        fixed = cfg.integrator != "adaptive"
+        bar = tqdm(total=n_steps, initial=state.mark, disable=not self.progress, unit="dt")
         try:
             while True:
                 try:
@@ -350,16 +606,19 @@ class _Runner:
                         err.step, err.time, err.cause, err.particles, self.ckpt
                     ) from None
                 k = state.step
-                t = k * cfg.dt
-                if k % o.series_every == 0 or k == n_steps:
+                t = state.time
+                end = self.sim.is_end(state)
+                if self.sim.on_cadence(state, o.series_every) or end:
                     buf["sample_time"].append(t)
                     buf["sample_step"].append(k)
                     for name in ("stress_hydro", "stress_inter", "Phi_int", "Phi_ext"):
                         buf[name].append(ev[name])
                     buf["gmres_iterations"].append(ev["gmres_iterations"])
-                    buf["dt"].append(cfg.dt)
+                    buf["dt"].append(cfg.dt if fixed else state.last_dt)
                     buf["min_gap"].append(ev["min_gap"])
-                if k % o.frame_every == 0 or k == n_steps:
+                    buf["retries"].append(state.retries)
+                    state.retries = 0
+                if self.sim.on_cadence(state, o.frame_every) or end:
                     buf["time"].append(t)
                     buf["step"].append(k)
                     buf["strain"].append(cfg.shear_rate * t)
@@ -369,19 +628,20 @@ class _Runner:
                     buf["orientation"].append(state.p)
                     buf["stresslet_hydro"].append(to_pairs(ev["S"]))
                     buf["stresslet_inter"].append(to_pairs(ev["virial"]))
-                if k == n_steps:
+                if end:
                     _atomic_savez(self._segment(n_seg), **_buffer_arrays(buf, n))
                     n_seg += 1
                     self._save_checkpoint(state, n_seg, complete=True)
                     return n_seg
+                mark = state.mark
                 try:
                     state = self.sim.advance(state, ev)
                 except RunError as err:
                     raise RunError(
                         err.step, err.time, err.cause, err.particles, self.ckpt
                     ) from None
-                bar.update(1)
-                if state.step % o.checkpoint_every == 0:
+                bar.update(state.mark - mark)
+                if self.sim.on_cadence(state, o.checkpoint_every):
                     _atomic_savez(self._segment(n_seg), **_buffer_arrays(buf, n))
                     n_seg += 1
                     self._save_checkpoint(state, n_seg)

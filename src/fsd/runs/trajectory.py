@@ -45,9 +45,10 @@ SERIES_VARS = {
     "gmres_iterations": (("sample",), "iterations of the hydrodynamic solve"),
     "dt": (("sample",), "time step"),
     "min_gap": (("sample",), "smallest surface gap r - 2 (inf: no pair closer than a gap of 0.25)"),
+    "retries": (("sample",), "rejected and retried adaptive steps since the previous sample"),
 }
 
-_INT_VARS = {"step", "sample_step", "gmres_iterations"}
+_INT_VARS = {"step", "sample_step", "gmres_iterations", "retries"}
 
 UNITS = "radius a = 1, viscosity eta = 1/(6 pi) so that 6 pi eta a = 1"
 CONVENTIONS = (

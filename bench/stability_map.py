@@ -1,0 +1,276 @@
+"""Stability map and speed-accuracy data of the time integrators (issue 6).
+
+For each case (φ, B2, γ̇), model level, integrator and step (or adaptive
+tolerance) one run is made from the same seeded packing.  The outcome is
+``stable``, ``overlap``, ``nan`` or ``solver`` (GMRES failure); a run that
+stops reports its cause, so no overlap beyond ``max_overlap`` passes
+silently, and ``min_gap`` records the smallest gap of every stable run.
+For stable runs the steady means of η_r (γ̇ > 0), Φ_int and ⟨p_x p_y⟩ (block
+averages, ``fsd.analysis``) are compared with the Euler run at the smallest
+step (the reference); the error bar of a difference adds the two standard
+errors in quadrature.  Cost: hydrodynamic solves and wall time per unit of
+simulated time.
+
+Writes ``<out>.csv`` (one row per cell) and ``<out>.md`` (a summary).  The
+full map of the issue is, e.g.::
+
+    python bench/stability_map.py --N 128 --t-end 40 --levels none,farfield,fsd
+
+A reduced map (what fits a shared two-core machine in minutes)::
+
+    python bench/stability_map.py --N 64 --t-end 2 --levels none
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import fsd.runs.driver as driver
+from fsd.analysis.orientation import orientation_observables
+from fsd.analysis.rheology import stress_observables
+from fsd.runs.driver import RunError, run
+from fsd.runs.trajectory import open_trajectory
+
+#: (label, B2, shear rate) of the issue's cases
+CASES = {
+    "puller_g0": (0.2, 0.0),
+    "puller_g1": (0.2, 1.0),
+    "puller_g3": (0.2, 3.0),
+    "pusher_g0": (-0.2, 0.0),
+    "pusher_g1": (-0.2, 1.0),
+    "pusher_g3": (-0.2, 3.0),
+    "passive_g1": (0.0, 1.0),
+}
+SAMPLE_EVERY = 0.05  # time between samples and frames (a multiple of every step of the map)
+OBSERVABLES = ("eta_r", "Phi_int", "pxpy")
+
+
+class _Counter:
+    """Counts the hydrodynamic solves of the driver."""
+
+    def __init__(self):
+        self.n = 0
+        self.real = driver.solve
+
+    def __call__(self, *a, **kw):
+        self.n += 1
+        return self.real(*a, **kw)
+
+
+def classify(cause: str) -> str:
+    last = cause.split("last cause:")[-1]
+    if "overlap" in last:
+        return "overlap"
+    if "non-finite" in last:
+        return "nan"
+    if "solve failed" in last:
+        return "solver"
+    if "error estimate" in last:
+        return "dt_min"
+    return "other"
+
+
+def one_run(args, phi, B2, gd, model, integrator, dt, tol, workdir):
+    every = max(1, int(round(SAMPLE_EVERY / dt)))
+    cfg = dict(
+        N=args.N,
+        phi=phi,
+        squirmer={"B2": B2},
+        shear_rate=gd,
+        model=model,
+        integrator=integrator,
+        dt=dt,
+        t_end=args.t_end,
+        output={"frame_every": every, "series_every": every, "checkpoint_every": 100 * every},
+        seed=args.seed,
+    )
+    if integrator == "adaptive":
+        cfg["adaptive"] = {"tolerance": tol, "dt_max": args.dt_max}
+    out = Path(workdir) / "run.nc"
+    counter = _Counter()
+    driver.solve = counter
+    t0 = time.perf_counter()
+    row = dict(outcome="stable", cause="", t_reached=args.t_end)
+    try:
+        run(cfg, out, force=True, progress=False)
+    except RunError as err:
+        row.update(outcome=classify(err.cause), cause=err.cause[:160], t_reached=err.time)
+    finally:
+        driver.solve = counter.real
+    wall = time.perf_counter() - t0
+    t_run = max(row["t_reached"], 1e-12)
+    row.update(
+        solves=counter.n,
+        solves_per_time=counter.n / t_run,
+        wall_per_time=wall / t_run,
+    )
+    if row["outcome"] == "stable":
+        t_skip = args.skip * args.t_end
+        with open_trajectory(out) as ds:
+            st = stress_observables(ds, t_skip)
+            ori = orientation_observables(ds, t_skip)
+            row["min_gap"] = float(np.min(ds["min_gap"].values))
+            row["retries"] = int(np.sum(ds["retries"].values))
+            steps = int(ds["sample_step"].values[-1])
+            row["mean_dt"] = args.t_end / steps
+            for name, est in (
+                ("eta_r", st.get("eta_r")),
+                ("Phi_int", st["Phi_int"]),
+                ("pxpy", ori["pxpy"]),
+            ):
+                row[name] = math.nan if est is None else est.value
+                row[name + "_se"] = math.nan if est is None else est.stderr
+    shutil.rmtree(out.with_name(out.name + ".parts"), ignore_errors=True)
+    if out.exists():
+        out.unlink()
+    return row
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--N", type=int, default=64)
+    ap.add_argument("--t-end", type=float, default=2.0)
+    ap.add_argument("--skip", type=float, default=0.25, help="fraction of t_end discarded")
+    ap.add_argument("--phis", default="0.1,0.4")
+    ap.add_argument("--cases", default=",".join(CASES), help=f"subset of {', '.join(CASES)}")
+    ap.add_argument("--levels", default="none", help="model levels: none,farfield,fsd")
+    ap.add_argument("--integrators", default="euler,heun,adaptive")
+    ap.add_argument("--dts", default="0.001,0.002,0.005,0.01,0.025,0.05")
+    ap.add_argument("--tolerances", default="1e-3,1e-2", help="adaptive.tolerance values")
+    ap.add_argument("--dt-max", type=float, default=0.05, help="adaptive.dt_max")
+    ap.add_argument("--seed", type=int, default=3)
+    ap.add_argument("--out", default="results/bench/stability")
+    args = ap.parse_args(argv)
+
+    phis = [float(v) for v in args.phis.split(",")]
+    dts = sorted(float(v) for v in args.dts.split(","))
+    tols = [float(v) for v in args.tolerances.split(",")]
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    rows = []
+    work = tempfile.mkdtemp(prefix="stability_")
+    try:
+        for model in args.levels.split(","):
+            for phi in phis:
+                for case in args.cases.split(","):
+                    B2, gd = CASES[case]
+                    cells = []
+                    for integ in args.integrators.split(","):
+                        if integ == "adaptive":
+                            cells += [(integ, dts[0], tol) for tol in tols]
+                        else:
+                            cells += [(integ, dt, math.nan) for dt in dts]
+                    ref = None
+                    # the reference (Euler at the smallest step) first
+                    cells.sort(key=lambda c: c[0] != "euler" or c[1] != dts[0])
+                    for integ, dt, tol in cells:
+                        r = one_run(args, phi, B2, gd, model, integ, dt, tol, work)
+                        r = dict(
+                            case=case, phi=phi, B2=B2, shear_rate=gd, model=model,
+                            integrator=integ, dt=dt, tolerance=tol, N=args.N, t_end=args.t_end, **r,
+                        )  # fmt: skip
+                        if ref is None:
+                            ref = r
+                        _compare(r, ref)
+                        rows.append(r)
+                        print(_line(r), flush=True)
+                        _write(out, rows, args)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return 0
+
+
+def _compare(r, ref):
+    r["speedup_solves"] = ref["solves_per_time"] / r["solves_per_time"]
+    within = r["outcome"] == "stable" and ref["outcome"] == "stable"
+    for name in OBSERVABLES:
+        if r["outcome"] != "stable" or ref["outcome"] != "stable":
+            r["d_" + name] = r["d_" + name + "_err"] = math.nan
+            continue
+        d = r[name] - ref[name]
+        e = math.hypot(r[name + "_se"], ref[name + "_se"]) if r is not ref else 0.0
+        r["d_" + name], r["d_" + name + "_err"] = d, e
+        if math.isfinite(d) and r is not ref:
+            within = within and abs(d) <= 2.0 * e
+    r["within_2se"] = within
+
+
+COLUMNS = [
+    "case", "phi", "B2", "shear_rate", "model", "integrator", "dt", "tolerance", "N", "t_end",
+    "outcome", "t_reached", "min_gap", "retries", "mean_dt", "solves", "solves_per_time",
+    "wall_per_time", "speedup_solves",
+    "eta_r", "eta_r_se", "d_eta_r", "d_eta_r_err",
+    "Phi_int", "Phi_int_se", "d_Phi_int", "d_Phi_int_err",
+    "pxpy", "pxpy_se", "d_pxpy", "d_pxpy_err", "within_2se", "cause",
+]  # fmt: skip
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def _line(r):
+    keys = ("model", "phi", "case", "integrator", "dt", "tolerance", "outcome", "solves_per_time")
+    s = " ".join(f"{k}={_fmt(r.get(k, ''))}" for k in keys)
+    if r["outcome"] == "stable":
+        s += " " + " ".join(
+            f"d_{n}={_fmt(r['d_' + n])}±{_fmt(r['d_' + n + '_err'])}" for n in OBSERVABLES
+        )
+    return s
+
+
+def _write(out: Path, rows, args):
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in COLUMNS})
+    lines = [
+        "# Stability map of the time integrators",
+        "",
+        f"Command: `python bench/stability_map.py {' '.join(sys.argv[1:])}`",
+        "",
+        f"N = {args.N}, t_end = {args.t_end}, steady window t >= {args.skip * args.t_end:g}, "
+        f"seed {args.seed}. Reference: Euler at the smallest step of each case. "
+        "Differences are value - reference ± (quadrature sum of the block-average errors); "
+        "'ok' means all three within 2 standard errors. Adaptive rows: dt = first step, "
+        "mean_dt the mean accepted step.",
+        "",
+        "| model | phi | case | integrator | dt | tol | mean dt | outcome | min gap | solves/t | "
+        "speedup | wall/t (s) | d eta_r | d Phi_int | d pxpy | ok |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+
+        def d(n, r=r):
+            if r["outcome"] != "stable" or not math.isfinite(r.get("d_" + n, math.nan)):
+                return ""
+            return f"{r['d_' + n]:.3g} ± {r['d_' + n + '_err']:.2g}"
+
+        tol = "" if math.isnan(r["tolerance"]) else f"{r['tolerance']:g}"
+        outcome = r["outcome"]
+        if outcome != "stable":
+            outcome += f" (t={r['t_reached']:.3g})"
+        lines.append(
+            f"| {r['model']} | {r['phi']:g} | {r['case']} | {r['integrator']} | {r['dt']:g} | "
+            f"{tol} | {_fmt(r.get('mean_dt', ''))} | {outcome} | {_fmt(r.get('min_gap', ''))} | "
+            f"{r['solves_per_time']:.0f} | {r['speedup_solves']:.2f} | "
+            f"{r['wall_per_time']:.3g} | {d('eta_r')} | {d('Phi_int')} | {d('pxpy')} | "
+            f"{'ok' if r['within_2se'] else ''} |"
+        )
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
