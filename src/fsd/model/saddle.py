@@ -24,6 +24,7 @@ with Ŝ⁻¹ applied by incomplete Cholesky (Fiore & Swan, JFM 2019, §3).
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,6 +74,8 @@ class SaddlePointSolver:
         self.precondition = precondition
         self._schur = IncompleteCholesky(A) if precondition else None
         self._ahat_inv = 1.0 / np.tile(SELF_MOBILITY, n)
+        #: seconds spent in each stage since construction (far, near, precond)
+        self.timings = {"far": 0.0, "near": 0.0, "precond": 0.0}
 
     # -- the operator --------------------------------------------------------
     def _split(self, z):
@@ -81,20 +84,26 @@ class SaddlePointSolver:
 
     def matvec(self, z):
         lam, V = self._split(np.asarray(z, dtype=np.float64))
+        t0 = time.perf_counter()
         top = self.far.matvec(lam).reshape(self.n, 11)
+        t1 = time.perf_counter()
         top[:, :6] -= V
         bottom = lam[:, :6].copy()
         if self.near is not None:
             bottom += (self.near.R_FU @ V.ravel()).reshape(self.n, 6)
+        self.timings["far"] += t1 - t0
+        self.timings["near"] += time.perf_counter() - t1
         return np.concatenate([top.ravel(), bottom.ravel()])
 
     def precond(self, r):
         """P⁻¹ r (upper block triangular, see module docstring)."""
+        t0 = time.perf_counter()
         r1, r2 = self._split(np.asarray(r, dtype=np.float64))
         y2 = self._schur.solve(r2.ravel()).reshape(self.n, 6)
         t = r1.copy()
         t[:, :6] += y2
         y1 = t.ravel() * self._ahat_inv
+        self.timings["precond"] += time.perf_counter() - t0
         return np.concatenate([y1, y2.ravel()])
 
     def rhs(self, E_tilde, F_ext):
