@@ -12,7 +12,8 @@ tilt factor λ is needed).  The Cartesian offset from the particle to a node is
 hs = (tilt Ly)/N2, hy = Ly/N2, hz = Lz/N3, so the Gaussian
 g(d) = (2πσ²)^{-3/2} exp(−|d|²/2σ²) factorises into gx(m1, m2) gy(m2) gz(m3).
 
-Six real grids are used: 0–2 a force density Σ g F, 3–5 the force density of
+Six real fields are used, interleaved as grid[i1, i2, i3, c] so that one node
+is one cache line: c = 0–2 a force density Σ g F, 3–5 the force density of
 the dipoles, −D_ab ∂_a g = κ d_a D_ab g (κ = 1/σ²) (Fiore et al., J. Chem.
 Phys. 146, 124116 (2017), spreading of the PSE method).  Interpolation is the
 adjoint: U = dV Σ g u, G_ab = dV Σ κ d_a g v_b, dV the cell volume.
@@ -55,10 +56,10 @@ def gaussian_factors(s, dims, P, hx, hs, hy, hz, sigma, start, u, start1, u1, gx
 
 @njit(cache=True)
 def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
-    """grid[0:3] += Σ_p g F_p, grid[3:6] += Σ_p κ g d_a D_p,ab (grid zeroed by caller)."""
+    """grid[..., 0:3] += Σ_p g F_p, grid[..., 3:6] += Σ_p κ g d_a D_p,ab (zeroed by caller)."""
     n = F.shape[0]
     P = gy.shape[1]
-    N1, N2, N3 = grid.shape[1], grid.shape[2], grid.shape[3]
+    N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
     for p in range(n):
         k3 = start[p, 2] % N3
         f0, f1, f2 = F[p, 0], F[p, 1], F[p, 2]
@@ -80,20 +81,20 @@ def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
                         i3 -= N3
                     w = w12 * gz[p, m3]
                     dz = kappa * (m3 - u[p, 2]) * hz
-                    grid[0, i1, i2, i3] += w * f0
-                    grid[1, i1, i2, i3] += w * f1
-                    grid[2, i1, i2, i3] += w * f2
-                    grid[3, i1, i2, i3] += w * (a0 + dz * D[p, 2, 0])
-                    grid[4, i1, i2, i3] += w * (a1 + dz * D[p, 2, 1])
-                    grid[5, i1, i2, i3] += w * (a2 + dz * D[p, 2, 2])
+                    grid[i1, i2, i3, 0] += w * f0
+                    grid[i1, i2, i3, 1] += w * f1
+                    grid[i1, i2, i3, 2] += w * f2
+                    grid[i1, i2, i3, 3] += w * (a0 + dz * D[p, 2, 0])
+                    grid[i1, i2, i3, 4] += w * (a1 + dz * D[p, 2, 1])
+                    grid[i1, i2, i3, 5] += w * (a2 + dz * D[p, 2, 2])
 
 
 @njit(cache=True)
 def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
-    """U_p = dV Σ g grid[0:3]; G_p,ab = dV Σ κ d_a g grid[3+b] (overwrites U, G)."""
+    """U_p = dV Σ g grid[..., 0:3]; G_p,ab = dV Σ κ d_a g grid[..., 3+b] (overwrites U, G)."""
     n = U.shape[0]
     P = gy.shape[1]
-    N1, N2, N3 = grid.shape[1], grid.shape[2], grid.shape[3]
+    N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
     for p in range(n):
         k3 = start[p, 2] % N3
         c0 = 0.0
@@ -123,12 +124,12 @@ def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, d
                         i3 -= N3
                     w = gz[p, m3]
                     dz = (m3 - u[p, 2]) * hz
-                    s0 += w * grid[0, i1, i2, i3]
-                    s1 += w * grid[1, i1, i2, i3]
-                    s2 += w * grid[2, i1, i2, i3]
-                    a = grid[3, i1, i2, i3] * w
-                    b = grid[4, i1, i2, i3] * w
-                    cc = grid[5, i1, i2, i3] * w
+                    s0 += w * grid[i1, i2, i3, 0]
+                    s1 += w * grid[i1, i2, i3, 1]
+                    s2 += w * grid[i1, i2, i3, 2]
+                    a = grid[i1, i2, i3, 3] * w
+                    b = grid[i1, i2, i3, 4] * w
+                    cc = grid[i1, i2, i3, 5] * w
                     v0 += a
                     v1 += b
                     v2 += cc
@@ -157,7 +158,7 @@ def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, d
 
 @njit(cache=True)
 def wave_multiply(spec, khat, s, q, bs, bq):
-    """In place on spec (6, …): t = s F̂ + q D̂, pt = (I − k̂k̂) t,
+    """In place on spec (…, 6): t = s F̂ + q D̂, pt = (I − k̂k̂) t,
     spec[0:3] = bs pt, spec[3:6] = bq pt (bs = H s, bq = H q, zero at k = 0)."""
     N1, N2, N3 = s.shape
     for i in range(N1):
@@ -168,18 +169,18 @@ def wave_multiply(spec, khat, s, q, bs, bq):
                 k0 = khat[0, i, j, l]
                 k1 = khat[1, i, j, l]
                 k2 = khat[2, i, j, l]
-                t0 = sk * spec[0, i, j, l] + qk * spec[3, i, j, l]
-                t1 = sk * spec[1, i, j, l] + qk * spec[4, i, j, l]
-                t2 = sk * spec[2, i, j, l] + qk * spec[5, i, j, l]
+                t0 = sk * spec[i, j, l, 0] + qk * spec[i, j, l, 3]
+                t1 = sk * spec[i, j, l, 1] + qk * spec[i, j, l, 4]
+                t2 = sk * spec[i, j, l, 2] + qk * spec[i, j, l, 5]
                 kt = k0 * t0 + k1 * t1 + k2 * t2
                 t0 -= k0 * kt
                 t1 -= k1 * kt
                 t2 -= k2 * kt
                 b1 = bs[i, j, l]
                 b2 = bq[i, j, l]
-                spec[0, i, j, l] = b1 * t0
-                spec[1, i, j, l] = b1 * t1
-                spec[2, i, j, l] = b1 * t2
-                spec[3, i, j, l] = b2 * t0
-                spec[4, i, j, l] = b2 * t1
-                spec[5, i, j, l] = b2 * t2
+                spec[i, j, l, 0] = b1 * t0
+                spec[i, j, l, 1] = b1 * t1
+                spec[i, j, l, 2] = b1 * t2
+                spec[i, j, l, 3] = b2 * t0
+                spec[i, j, l, 4] = b2 * t1
+                spec[i, j, l, 5] = b2 * t2

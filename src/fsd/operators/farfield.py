@@ -125,7 +125,8 @@ class PSEParameters:
         grid = tuple(fft_size(math.ceil(k_max * a[d] / math.pi + 1.0)) for d in range(3))
         # Gaussian width and support.  The stencil rows follow the tilt
         # (kernels/spreading.py), so the tilt factor λ of physics.md §5 is 1.
-        # Truncation: erfc(m/√2) ≤ ε/c, c = 100 (ln ε / ln 10⁻³)⁶ below 10⁻³.  Grid quadrature of the Gaussians:
+        # Truncation: erfc(m/√2) ≤ ε/c, c = 100 (ln ε / ln 10⁻³)⁶ below 10⁻³.
+        # Grid quadrature of the Gaussians:
         # its error, measured against direct Ewald, is ≈ 5 exp(−16 (σ/h)²), so
         # σ/h ≥ √((−ln ε + 3)/16).  Then P = ⌈2 m σ/h⌉, w = P h/2, η = (2w/m)² ξ².
         margin = M_MARGIN * max(1.0, lt / math.log(1e3)) ** 6
@@ -182,16 +183,16 @@ def _plans(shape, threads):
     """(real array, complex array, forward, backward) cached per grid shape."""
     key = (tuple(shape), int(threads))
     if key not in _PLANS:
-        rshape = (6,) + tuple(shape)
-        cshape = (6, shape[0], shape[1], shape[2] // 2 + 1)
+        rshape = tuple(shape) + (6,)
+        cshape = (shape[0], shape[1], shape[2] // 2 + 1, 6)
         rarr = pyfftw.empty_aligned(rshape, dtype="float64")
         carr = pyfftw.empty_aligned(cshape, dtype="complex128")
         flags = ("FFTW_MEASURE", "FFTW_DESTROY_INPUT")
         fwd = pyfftw.FFTW(
-            rarr, carr, axes=(1, 2, 3), direction="FFTW_FORWARD", threads=threads, flags=flags
+            rarr, carr, axes=(0, 1, 2), direction="FFTW_FORWARD", threads=threads, flags=flags
         )
         bwd = pyfftw.FFTW(
-            carr, rarr, axes=(1, 2, 3), direction="FFTW_BACKWARD", threads=threads, flags=flags
+            carr, rarr, axes=(0, 1, 2), direction="FFTW_BACKWARD", threads=threads, flags=flags
         )
         _PLANS[key] = (rarr, carr, fwd, bwd)
     return _PLANS[key]
