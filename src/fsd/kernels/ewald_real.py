@@ -425,6 +425,25 @@ def real_space_sum(pi, pj, d, r, F, D, tab, h, U, G):
 
 
 @njit(cache=True)
+def pair_functions(r, tab, h, out):
+    """real_functions for every pair distance r[p] into out (P, 14)."""
+    for p in range(r.shape[0]):
+        real_functions(r[p], tab, h, out[p])
+
+
+@njit(cache=True)
+def real_space_sum_pre(pi, pj, d, fn, F, D, U, G):
+    """real_space_sum with the pair functions precomputed (``pair_functions``)."""
+    for p in range(pi.shape[0]):
+        i = pi[p]
+        j = pj[p]
+        x0, x1, x2 = d[p, 0], d[p, 1], d[p, 2]
+        f = fn[p]
+        _apply_one(-x0, -x1, -x2, f, F, D, j, U, G, i)
+        _apply_one(x0, x1, x2, f, F, D, i, U, G, j)
+
+
+@njit(cache=True)
 def pair_block(x, fn, basis, B):
     """B (11, 11): packed response at the receiver to unit packed sources at
     relative position x = x_receiver − x_source (real-space kernel)."""

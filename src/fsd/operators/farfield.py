@@ -163,8 +163,8 @@ def choose_xi(box, n: int, tol: float) -> float:
     xis = np.geomspace(0.1, 4.0, 200)
     # r_cut ξ ≈ √(−ln ε) + 1.4 (ξ − 1/4): a fit to real_space_cutoff
     rc = (math.sqrt(lt) + 1.4 * np.maximum(xis - 0.25, 0.0)) / xis
-    # ~100 ns per pair image (both directions); 12 FFTs at ~0.4 ns per point·log2
-    real = 50e-9 * n * dens * (4.0 * math.pi / 3.0) * rc**3
+    # ~50 ns per pair image (both directions); 12 FFTs at ~0.4 ns per point·log2
+    real = 25e-9 * n * dens * (4.0 * math.pi / 3.0) * rc**3
     kmax = 2.0 * math.sqrt(lt) * xis + 1.0
     ng = 1.12 * V * (kmax / math.pi) ** 3
     grid = 12 * 0.4e-9 * ng * np.log2(np.maximum(ng, 2.0)) + 4e-9 * ng
@@ -256,6 +256,9 @@ class FarFieldMobility:
         self._pj = np.ascontiguousarray(pl.j.astype(np.int64))
         self._pd = np.ascontiguousarray(pl.d)
         self._pr = np.ascontiguousarray(pl.r)
+        # the real-space scalars depend only on the pair distances: once per configuration
+        self._fn = np.empty((len(pl), 14))
+        er.pair_functions(self._pr, self.table.tab, self.table.h, self._fn)
         self.self_terms = er.self_terms(p.xi)
         # grid and Gaussian stencil
         N1, N2, N3 = p.grid
@@ -333,8 +336,7 @@ class FarFieldMobility:
         U[perm] = Up
         G[perm] = Gp
         t5 = time.perf_counter()
-        tab = self.table
-        er.real_space_sum(self._pi, self._pj, self._pd, self._pr, F, D, tab.tab, tab.h, U, G)
+        er.real_space_sum_pre(self._pi, self._pj, self._pd, self._fn, F, D, U, G)
         out = np.empty((n, 11))
         er.outputs(U, G, self._basis, out)
         er.add_self(y, *self.self_terms, out)
