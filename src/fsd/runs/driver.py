@@ -46,6 +46,12 @@ Integrators (``integrator:`` in the configuration):
   2 d_r/Δt of the attempted step (physics.md §3), so every accepted step
   has the diffusive variance of its own length.
 
+Unwrapped positions: the velocities are evaluated at the wrapped positions;
+the unwrapped centre, n_y periods higher in y, is advanced with the lab
+velocity at its own position (U + n_y γ̇ Ly e_x), so that ``unwrapped_position``
+is a Lees–Edwards lab-frame trajectory (versions before this one advanced it
+with the wrapped image's velocity, wrong for particles that crossed a y face).
+
 Time and output cadence: the state carries its time.  For the fixed-step
 integrators t = step·dt exactly as before.  For ``adaptive``, ``dt`` is the
 first step and the unit of the output cadence: samples, frames and
@@ -295,12 +301,23 @@ class Simulation:
             x, xu, p, new_box, _ = self._heun(state, ev, noise, dt, step, t_new)
         else:
             x, xu, p = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)
+            xu = xu + self._unwrap_shift(state) * dt
             new_box = Box(self.L, state.tilt + cfg.shear_rate * dt)  # δ advances at γ̇
             x = new_box.wrap(x)
         self._check_positions(x, step, t_new)
         return State(
             step, x, xu, p, new_box.tilt, state.rng, t_new, step, True, math.nan, dt, state.retries
         )
+
+    def _unwrap_shift(self, state: State):
+        """Lab velocity at the unwrapped position minus that at the wrapped one.
+
+        U is evaluated at the wrapped position; the unwrapped centre sits
+        n_y periods higher in y, where U∞ is larger by n_y γ̇ Ly, so its x
+        advances at γ̇ y_unwrapped + u'_x (the lab-frame trajectory that
+        ``fsd.analysis.dynamics`` assumes).
+        """
+        return image_velocity_shift(state.xu, state.x, self.cfg.shear_rate)
 
     def _check_positions(self, x, step, t):
         bad = ~np.isfinite(x).all(axis=1)
@@ -322,6 +339,7 @@ class Simulation:
         x, xu, p = heun_corrector(
             state.x, state.xu, state.p, ev["U"], ev["Omega"], U1, ev1["Omega"], noise, dt
         )
+        xu = xu + self._unwrap_shift(state) * dt
         err = embedded_error(ev["U"], ev["Omega"], U1, ev1["Omega"], dt)
         return new_box.wrap(x), xu, p, new_box, err
 
