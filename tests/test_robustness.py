@@ -1,0 +1,158 @@
+"""Run-level robustness: retries of the adaptive step, clear errors of the
+fixed-step integrators, and bitwise resume for every integrator."""
+
+import logging
+
+import numpy as np
+import pytest
+
+import fsd.runs.driver as driver
+from fsd.model.saddle import SolverError
+from fsd.runs.driver import RunError, run
+from fsd.runs.trajectory import FRAME_VARS, SERIES_VARS, open_trajectory
+
+DENSE = dict(
+    N=32,
+    phi=0.4,
+    squirmer={"B2": 0.2},
+    shear_rate=1.0,
+    model="none",
+    dt=1e-3,
+    t_end=0.4,
+    output={"frame_every": 50, "series_every": 10, "checkpoint_every": 100},
+    seed=3,
+)
+
+
+def arrays(path):
+    with open_trajectory(path) as ds:
+        return {k: ds[k].values.copy() for k in (*FRAME_VARS, *SERIES_VARS)}
+
+
+def test_oversized_fixed_step_overlaps_and_says_so(tmp_path):
+    # the step used below is too large for the stiff repulsion (κ = 100)
+    with pytest.raises(RunError, match="overlap") as exc:
+        run({**DENSE, "dt": 0.05, "output": {"frame_every": 1}}, tmp_path / "e.nc")
+    assert len(exc.value.particles) == 2
+    assert (tmp_path / "e.nc.parts" / "checkpoint.npz").exists()
+
+
+def test_adaptive_recovers_from_an_oversized_step_without_overlap(tmp_path, caplog):
+    cfg = {
+        **DENSE,
+        "integrator": "adaptive",
+        "dt": 0.05,  # the first step: the same oversized step
+        "adaptive": {"dt_max": 0.05, "tolerance": 1e-3},
+        "output": {"frame_every": 1, "series_every": 1, "checkpoint_every": 4},
+    }
+    with caplog.at_level(logging.INFO, logger="fsd.runs.driver"):
+        data = arrays(run(cfg, tmp_path / "a.nc"))
+    assert data["retries"].sum() > 0
+    assert data["retries"].sum() == sum("rejected" in r.message for r in caplog.records)
+    assert np.all(data["min_gap"] > 0)  # no overlap at any sample ...
+    assert data["sample_time"][-1] == pytest.approx(0.4, abs=1e-12)
+    assert np.allclose(np.diff(data["sample_time"]), 0.05)  # ... on the requested time grid
+    assert data["step"][-1] > 8  # the step was reduced below 0.05
+
+
+class FailOnce:
+    """driver.solve that raises SolverError on its ``at``-th call only."""
+
+    def __init__(self, at):
+        self.calls = 0
+        self.at = at
+        self.real = driver.solve
+
+    def __call__(self, *a, **kw):
+        self.calls += 1
+        if self.calls == self.at:
+            raise SolverError("injected GMRES failure", iterations=99, residual=0.5)
+        return self.real(*a, **kw)
+
+
+@pytest.mark.parametrize("integrator", ["euler", "heun"])
+def test_fixed_step_integrators_report_a_solver_failure(tmp_path, monkeypatch, integrator):
+    monkeypatch.setattr(driver, "solve", FailOnce(6))
+    with pytest.raises(RunError, match="hydrodynamic solve failed.*injected") as exc:
+        run({**DENSE, "integrator": integrator}, tmp_path / "f.nc")
+    assert exc.value.checkpoint is not None and exc.value.checkpoint.exists()
+    assert not (tmp_path / "f.nc").exists()
+
+
+def test_adaptive_retries_a_solver_failure(tmp_path, monkeypatch, caplog):
+    monkeypatch.setattr(driver, "solve", FailOnce(6))
+    with caplog.at_level(logging.WARNING, logger="fsd.runs.driver"):
+        got = arrays(run({**DENSE, "integrator": "adaptive"}, tmp_path / "g.nc"))
+    assert any("injected" in r.message and r.levelno == logging.WARNING for r in caplog.records)
+    assert got["retries"].sum() >= 1
+    assert got["sample_time"][-1] == pytest.approx(DENSE["t_end"], abs=1e-12)
+
+
+def test_adaptive_gives_up_after_max_retries(tmp_path, monkeypatch):
+    def always(*a, **kw):
+        raise SolverError("injected GMRES failure", iterations=99, residual=0.5)
+
+    real = driver.solve
+    calls = {"n": 0}
+
+    def later(*a, **kw):
+        calls["n"] += 1
+        return real(*a, **kw) if calls["n"] == 1 else always()
+
+    monkeypatch.setattr(driver, "solve", later)
+    cfg = {**DENSE, "integrator": "adaptive", "adaptive": {"max_retries": 3}}
+    with pytest.raises(RunError, match="failed 4 times.*injected"):
+        run(cfg, tmp_path / "h.nc")
+    assert calls["n"] == 1 + 4  # the first state, then one predictor solve per attempt
+
+
+def interrupted_and_resumed(cfg, tmp_path, stop_step):
+    ref = arrays(run(cfg, tmp_path / "ref.nc"))
+    real_advance = driver.Simulation.advance
+
+    def dying(self, state, ev):
+        if state.step == stop_step:
+            raise KeyboardInterrupt
+        return real_advance(self, state, ev)
+
+    driver.Simulation.advance = dying
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run(cfg, tmp_path / "b.nc")
+    finally:
+        driver.Simulation.advance = real_advance
+    got = arrays(run(cfg, tmp_path / "b.nc", resume=True))
+    return ref, got
+
+
+@pytest.mark.parametrize("integrator", ["heun", "adaptive"])
+def test_fsd_resume_is_bitwise_for_every_integrator(tmp_path, integrator):
+    cfg = {
+        **DENSE,
+        "N": 12,
+        "phi": 0.3,
+        "model": "fsd",
+        "integrator": integrator,
+        "t_end": 0.06,
+        "output": {"frame_every": 10, "series_every": 5, "checkpoint_every": 20},
+    }
+    ref, got = interrupted_and_resumed(cfg, tmp_path, 7)
+    assert ref["gmres_iterations"][0] > 0  # a real FSD solve (later ones start warm)
+    for k in ref:
+        assert np.array_equal(ref[k], got[k]), k
+
+
+def test_adaptive_resume_with_retries_is_bitwise(tmp_path):
+    # controller state (proposed step, pending retries) and the noise stream
+    cfg = {
+        **DENSE,
+        "squirmer": {"B2": 0.2, "tau_r": 1.0},
+        "integrator": "adaptive",
+        "adaptive": {"tolerance": 1e-3},
+        "output": {"frame_every": 20, "series_every": 10, "checkpoint_every": 30},
+    }
+    ref, got = interrupted_and_resumed(cfg, tmp_path, 40)
+    assert ref["retries"].sum() > 0
+    assert len(np.unique(np.diff(ref["sample_step"]))) > 1  # a variable step
+    for k in ref:
+        assert np.array_equal(ref[k], got[k]), k
