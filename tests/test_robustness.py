@@ -156,3 +156,17 @@ def test_adaptive_resume_with_retries_is_bitwise(tmp_path):
     assert len(np.unique(np.diff(ref["sample_step"]))) > 1  # a variable step
     for k in ref:
         assert np.array_equal(ref[k], got[k]), k
+
+
+def test_adaptive_configuration_is_validated():
+    from fsd.runs.config import ConfigError, validate
+
+    with pytest.raises(ConfigError, match="unknown key 'adaptive.dtmax'"):
+        validate({**DENSE, "adaptive": {"dtmax": 0.1}})
+    with pytest.raises(ConfigError, match=r"outside \[adaptive.dt_min, adaptive.dt_max\]"):
+        validate({**DENSE, "integrator": "adaptive", "dt": 0.1})
+    with pytest.raises(ConfigError, match="dt_min = 0.2 exceeds dt_max"):
+        validate({**DENSE, "adaptive": {"dt_min": 0.2, "dt_max": 0.1}})
+    with pytest.raises(ConfigError, match="adaptive.gap_fraction"):
+        validate({**DENSE, "adaptive": {"gap_fraction": 2.0}})
+    assert validate({**DENSE, "integrator": "heun"}).adaptive.max_retries == 8
