@@ -152,3 +152,23 @@ def test_packing_is_disordered(dense):
     for k in range(3):
         counts = np.bincount((s[:, k] * 10).astype(int), minlength=10)
         assert stats.chisquare(counts).pvalue > 1e-3
+
+
+def test_tiny_feasible_systems():
+    # N = 2 in a cube at phi = 0.55 fits as bcc: centre distance L*sqrt(3)/2 = 2.147 > 2
+    x, _, box = random_packing(2, 0.55, seed=4)
+    assert brute_min_distance(x, box) >= 2.0 and min_gap(x, box) >= 0.0
+    for seed in range(5):
+        x, _, box = random_packing(8, 0.55, seed=seed)
+        assert min_gap(x, box) >= 0.0
+
+
+def test_infeasible_tiny_box_raises():
+    # tilt -1/2, side L: the lattice's deepest hole is 5L/8 from the nearest point in the
+    # shear plane and L/2 out of it, sqrt((5L/8)^2 + (L/2)^2) = 1.984 < 2 for N = 2 at 0.55,
+    # so a second sphere cannot fit anywhere
+    box = fsd.Box.cubic(2, 0.55, tilt=-0.5)
+    L = box.L[0]
+    assert math.hypot(5 * L / 8, L / 2) < 2.0
+    with pytest.raises(RuntimeError, match="no packing"):
+        random_packing(2, 0.55, seed=1, box=box, max_sweeps=4000)

@@ -13,13 +13,13 @@ particle has moved more than half the skin from ``x_ref``.
 """
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 # FIRE constants (Bitzek et al. 2006, the values recommended there)
 _N_MIN = 5
 _F_INC = 1.1
 _F_DEC = 0.5
-_ALPHA0 = 0.1
+ALPHA0 = 0.1
 _F_ALPHA = 0.99
 
 
@@ -63,15 +63,16 @@ def csr_neighbours(n, pi, pj, shift):
     return ptr, nbr, sh
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def overlap_forces(x, ptr, nbr, sh, diam, f, rmin):
     """Harmonic overlap forces f (N,3) and each particle's nearest listed distance rmin (N,).
 
-    Each particle sums over its own neighbours, so the loop writes disjoint
-    data and the result does not depend on the thread count.
+    Serial on purpose: it is called once per FIRE step from ``fire_relax``,
+    and a parallel launch per step (about a millisecond with OpenMP on a
+    loaded machine) would cost more than the work for N <= 8192.
     """
     n = x.shape[0]
-    for i in prange(n):
+    for i in range(n):
         fx = 0.0
         fy = 0.0
         fz = 0.0
@@ -142,7 +143,7 @@ def fire_relax(x, v, x_ref, ptr, nbr, sh, diam, stop, half_skin, max_move, state
         else:
             npos = 0
             dt = max(dt * _F_DEC, 1e-3 * dt_max)
-            alpha = _ALPHA0
+            alpha = ALPHA0
             for i in range(n):
                 for k in range(3):
                     v[i, k] = 0.0

@@ -5,7 +5,7 @@ soft harmonic overlap energy Σ ½ (D_t − r)² over pairs closer than
 D_t = (2 + gap)(1 + ε) is minimised with FIRE (``fsd.kernels.overlap``) on a
 Verlet neighbour list from ``Box.pairs``.  Below random close packing
 (φ_J ≈ 0.64 for soft spheres, O'Hern et al., Phys. Rev. E 68, 011306 (2003))
-a zero-energy state exists near any random start, so the quench unjams to a
+a quench from a random start reaches zero overlap energy, giving a
 disordered hard-sphere configuration; random sequential addition instead
 jams near φ ≈ 0.38 (Widom 1966; Torquato et al., PRE 74, 061308 (2006)).
 The quench stops once every pair is at least (2 + gap)(1 + ε/2) apart, which
@@ -33,6 +33,7 @@ _SKIN = 0.5  # Verlet skin (radius units)
 _MAX_MOVE = 0.1  # cap on a single FIRE displacement
 _DT0 = 0.1  # FIRE time steps, unit mass and unit spring constant
 _DT_MAX = 0.5
+_RESTART_SWEEPS = 2_000  # restart a quench not converged after this many FIRE steps
 
 
 def _sphere_volume_fraction(N: int, box: Box, radius: float = 1.0) -> float:
@@ -92,15 +93,17 @@ def random_packing(
     seed: int,
     min_gap: float = 0.0,
     box: Box | None = None,
-    max_sweeps: int = 200_000,
+    max_sweeps: int = 20_000,
     progress: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, Box]:
     """positions (N,3) wrapped into the box, orientations (N,3) unit vectors, box.
 
     Every pair image ends at centre distance >= 2 + min_gap.  ``box`` defaults
     to ``Box.cubic(N, phi)``; a given box must hold N unit spheres at ``phi``.
-    ``max_sweeps`` bounds the FIRE steps (each moves every particle once);
-    RuntimeError if the packing is not overlap-free within it.  The same seed
+    ``max_sweeps`` bounds the total FIRE steps (each moves every particle
+    once; a quench typically needs 100–200); a quench still overlapping after
+    2000 restarts from new random centres.  RuntimeError if the packing is not
+    overlap-free within the budget.  The same seed
     gives bitwise identical output.
     """
     N, phi, min_gap, box = _validate(N, phi, seed, min_gap, box, max_sweeps)
@@ -118,59 +121,70 @@ def random_packing(
     diam = 2.0 + min_gap
     quench = diam * (1.0 + _INFLATE)
     stop = diam * (1.0 + 0.5 * _INFLATE)
-    v = np.zeros_like(x)
-    state = np.array([_DT0, 0.1, 0.0, _DT_MAX])
     sweeps = 0
+    attempts = 0
     rebuilds = 0
     t0 = time.perf_counter()
     last_report = t0
     while True:
-        x = box.wrap(x)
-        pl = box.pairs(x, quench + _SKIN)
-        shift = np.ascontiguousarray(pl.image.astype(np.float64) @ H.T)
-        ptr, nbr, sh = _ov.csr_neighbours(N, pl.i, pl.j, shift)
-        rebuilds += 1
-        steps, status = _ov.fire_relax(
-            x,
-            v,
-            x.copy(),
-            ptr,
-            nbr,
-            sh,
-            quench,
-            stop,
-            0.5 * _SKIN,
-            _MAX_MOVE,
-            state,
-            max_sweeps - sweeps,
-        )
-        sweeps += int(steps)
-        if progress and (status == 0 or time.perf_counter() - last_report > 1.0):
-            last_report = time.perf_counter()
-            print(
-                f"random_packing: N={N} phi={phi:.4g} sweeps={sweeps} rebuilds={rebuilds} "
-                f"min gap={_smallest_gap(x, box, quench + _SKIN):.4g} "
-                f"t={last_report - t0:.1f}s",
-                file=sys.stderr,
-            )
-        if status == 0:
+        # one quench from uniform random centres; a stalled quench (a locally jammed state,
+        # seen only for tiny periodic systems) restarts from fresh centres of the same stream
+        if attempts > 0:
+            x = box.wrap(rng.random((N, 3)) @ H.T)
+        attempts += 1
+        v = np.zeros_like(x)
+        state = np.array([_DT0, _ov.ALPHA0, 0.0, _DT_MAX])
+        budget = min(max_sweeps - sweeps, _RESTART_SWEEPS)
+        used = 0
+        status = 2
+        while used < budget:
             x = box.wrap(x)
-            close = box.pairs(x, diam)
-            if len(close) == 0:
-                return x, p, box
+            pl = box.pairs(x, quench + _SKIN)
+            shift = np.ascontiguousarray(pl.image.astype(np.float64) @ H.T)
+            ptr, nbr, sh = _ov.csr_neighbours(N, pl.i, pl.j, shift)
+            rebuilds += 1
+            steps, status = _ov.fire_relax(
+                x,
+                v,
+                x.copy(),
+                ptr,
+                nbr,
+                sh,
+                quench,
+                stop,
+                0.5 * _SKIN,
+                _MAX_MOVE,
+                state,
+                budget - used,
+            )
+            used += int(steps)
+            if progress and (status == 0 or time.perf_counter() - last_report > 1.0):
+                last_report = time.perf_counter()
+                print(
+                    f"random_packing: N={N} phi={phi:.4g} attempt={attempts} "
+                    f"sweeps={sweeps + used} rebuilds={rebuilds} "
+                    f"min gap={_smallest_gap(x, box, quench + _SKIN):.4g} "
+                    f"t={last_report - t0:.1f}s",
+                    file=sys.stderr,
+                )
+            if status == 0:
+                break
+        sweeps += used
+        x = box.wrap(x)
+        close = box.pairs(x, diam)
+        if len(close) == 0:
+            return x, p, box
+        if status == 0:
             raise RuntimeError(
                 f"random_packing: internal error: quench converged but {len(close)} pair images "
                 f"are closer than {diam} (smallest {close.r.min():.17g})"
             )
         if sweeps >= max_sweeps:
-            x = box.wrap(x)
-            close = box.pairs(x, diam)
-            if len(close) == 0:
-                return x, p, box
             raise RuntimeError(
                 f"random_packing: N={N} phi={phi} min_gap={min_gap}: {len(close)} pair images "
                 f"still closer than 2 + min_gap = {diam} after max_sweeps={max_sweeps} FIRE "
-                f"steps (smallest distance {close.r.min():.6g})"
+                f"steps in {attempts} attempt(s) (smallest distance {close.r.min():.6g}); "
+                f"very small periodic systems may jam or have no packing at this phi"
             )
 
 
