@@ -1,7 +1,7 @@
 """Benchmark of the PSE far-field mobility (a report, not a test).
 
 For N = 128 … 8192 particles at volume fractions 0.1 and 0.4 (plus the target
-point N = 1024, φ = 0.3) and tolerances ε = 1e-2 … 1e-6, time one mobility
+series N = 1024 … 8192 at φ = 0.3, ε = 1e-3) and tolerances ε = 1e-2 … 1e-6, time one mobility
 apply with its breakdown (spreading, FFT, wave-space multiply, interpolation,
 real space), each also as a ratio to one forward + inverse real FFT of the same
 grid measured in the same run, and, where N is small, the relative error
@@ -10,7 +10,7 @@ allowed: the regularised RPY handles them).  Writes ``results/bench/farfield.csv
 (the error–cost pairs are the data of the speed–accuracy chart) and prints a
 table.  Times are the minimum over repeats.
 
-    python bench/bench_farfield.py [--nmax 8192] [--repeats 5] [--threads 1]
+    python bench/bench_farfield.py [--nmax 8192] [--repeats 5] [--threads 1] [--phis 0.1,0.4]
 """
 
 from __future__ import annotations
@@ -95,12 +95,18 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--direct-nmax", type=int, default=128)
     ap.add_argument("--tols", type=str, default="1e-2,1e-3,1e-4,1e-5,1e-6")
+    ap.add_argument("--phis", type=str, default="0.1,0.4")
     ap.add_argument("--out", type=str, default="results/bench/farfield.csv")
     args = ap.parse_args(argv)
     tols = [float(t) for t in args.tols.split(",")]
     rng = np.random.default_rng(2024)
-    cases = [(1024, 0.3, 1e-3)]
-    for phi in (0.1, 0.4):
+    # the target series first: φ = 0.3, ε = 1e-3, N = 1024 … nmax (growth ≤ 10×)
+    cases = []
+    n = 1024
+    while n <= args.nmax:
+        cases.append((n, 0.3, 1e-3))
+        n *= 2
+    for phi in [float(p) for p in args.phis.split(",") if p]:
         n = 128
         while n <= args.nmax:
             for tol in tols:
@@ -134,7 +140,17 @@ def main(argv=None):
             w = csv.DictWriter(fh, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
-    print(f"# wrote {out}")
+    # error–cost pairs (the speed–accuracy chart): rows with a direct Ewald reference
+    pareto = out.with_name(out.stem + "_pareto.csv")
+    with pareto.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["N", "phi", "tol", "total_ms", "total_per_fft", "error"])
+        for r in rows:
+            if np.isfinite(r["error"]):
+                w.writerow(
+                    [r["N"], r["phi"], r["tol"], r["total_ms"], r["total_per_fft"], r["error"]]
+                )
+    print(f"# wrote {out} and {pareto}")
 
 
 if __name__ == "__main__":

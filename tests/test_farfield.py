@@ -232,3 +232,18 @@ def test_parameter_rules():
         assert p.grid[1] >= p.k_max * 10.0 * math.sqrt(1.25) / math.pi
         assert 0 < p.eta < 1
         assert p.r_cut >= math.sqrt(-math.log(tol)) / 0.7
+
+
+def test_coincident_spheres_are_finite():
+    """Two spheres at the same centre: regularised RPY makes them move together."""
+    L = 8.0
+    x = np.array([[2.0, 3.0, 4.0], [2.0, 3.0, 4.0], [6.0, 6.5, 1.0]])
+    box = Box((L, L, L))
+    M = DirectEwald(x, box).matrix
+    assert np.all(np.isfinite(M))
+    assert np.linalg.eigvalsh(M).min() > -1e-10
+    F = np.zeros((3, 3))
+    F[0] = [1.0, -0.5, 0.2]
+    U, W, E = ff.mobility(x, box, F, np.zeros((3, 3)), np.zeros((3, 3, 3)), tol=1e-6)
+    np.testing.assert_allclose(U[1], U[0], atol=1e-6)
+    np.testing.assert_allclose(W[1], W[0], atol=1e-6)

@@ -277,7 +277,11 @@ def real_functions(r, tab, h, out):
 
     out = [α, β] (w1), [α, β, α1, β1] (w2), [β, α1, β1, α2, β2] (w3) of the
     (1 − Φ) kernel: unbounded closed form minus the tabulated wave part.
+    Coincident centres are clamped to r = 1e-10: the functions that are
+    singular there only multiply powers of x, which vanish.
     """
+    if r < 1e-10:
+        r = 1e-10
     s = r / h
     idx = int(s)
     t = s - idx
