@@ -9,8 +9,11 @@ a quench from a random start reaches zero overlap energy, giving a
 disordered hard-sphere configuration; random sequential addition instead
 jams near φ ≈ 0.38 (Widom 1966; Torquato et al., PRE 74, 061308 (2006)).
 The quench stops once every pair is at least (2 + gap)(1 + ε/2) apart, which
-is then re-checked exactly with ``Box.pairs``.  Many pairs end just above
-that distance (near contacts), as in any compressed random packing.
+is then re-checked exactly with ``Box.pairs``, so the smallest gap is about
+ε(2 + gap)/2 above the requested one.  The result is not an equilibrium
+hard-sphere fluid: at φ = 0.45 it has fewer close pairs than one (0.1
+neighbours within a gap of 0.02 against 0.5 from the Carnahan–Starling
+contact value g(2) = (1 − φ/2)/(1 − φ)³).
 
 Orientations are normalised Gaussian vectors, uniform on the unit sphere
 (Muller, Comm. ACM 2, 19 (1959)).
