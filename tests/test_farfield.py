@@ -247,3 +247,13 @@ def test_coincident_spheres_are_finite():
     U, W, E = ff.mobility(x, box, F, np.zeros((3, 3)), np.zeros((3, 3, 3)), tol=1e-6)
     np.testing.assert_allclose(U[1], U[0], atol=1e-6)
     np.testing.assert_allclose(W[1], W[0], atol=1e-6)
+
+
+def test_non_cubic_box_matches_direct():
+    """Rectangular Lees–Edwards box (Lx ≠ Ly ≠ Lz, tilt 0.35): PSE = direct Ewald within ε."""
+    rng = np.random.default_rng(12)
+    box = Box((8.0, 10.0, 12.5), 0.35)
+    x = rng.uniform(0, 1, (20, 3)) @ box.lattice.T
+    M = DirectEwald(x, box).matrix
+    y = rng.standard_normal(11 * len(x))
+    assert _rel(ff.FarFieldMobility(x, box, tol=1e-4).matvec(y), M @ y) < 1e-4
