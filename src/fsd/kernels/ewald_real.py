@@ -273,7 +273,7 @@ def _herm4(tab, idx, iw, f, c00, c10, c01, c11):
 
 @njit(cache=True)
 def real_functions(r, tab, h, out):
-    """Real-space scalars at distance r into out[0:14].
+    """Real-space scalars at distance r into out[0:11].
 
     out = [α, β] (w1), [α, β, α1, β1] (w2), [β, α1, β1, α2, β2] (w3) of the
     (1 − Φ) kernel: unbounded closed form minus the tabulated wave part.
@@ -430,7 +430,7 @@ def real_space_sum(pi, pj, d, r, F, D, tab, h, U, G):
 
 @njit(cache=True)
 def pair_functions(r, tab, h, out):
-    """real_functions for every pair distance r[p] into out (P, 14)."""
+    """real_functions for every pair distance r[p] into out (P, 11)."""
     for p in range(r.shape[0]):
         real_functions(r[p], tab, h, out[p])
 

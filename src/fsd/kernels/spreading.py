@@ -60,8 +60,11 @@ def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
     n = F.shape[0]
     P = gy.shape[1]
     N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
+    idx3 = np.empty(P, dtype=np.int64)
     for p in range(n):
         k3 = start[p, 2] % N3
+        for m3 in range(P):
+            idx3[m3] = (k3 + m3) % N3
         f0, f1, f2 = F[p, 0], F[p, 1], F[p, 2]
         for m2 in range(P):
             i2 = (start[p, 1] + m2) % N2
@@ -76,9 +79,7 @@ def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
                 a1 = kappa * (dx * D[p, 0, 1] + dy * D[p, 1, 1])
                 a2 = kappa * (dx * D[p, 0, 2] + dy * D[p, 1, 2])
                 for m3 in range(P):
-                    i3 = k3 + m3
-                    if i3 >= N3:
-                        i3 -= N3
+                    i3 = idx3[m3]
                     w = w12 * gz[p, m3]
                     dz = kappa * (m3 - u[p, 2]) * hz
                     grid[i1, i2, i3, 0] += w * f0
@@ -95,8 +96,11 @@ def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, d
     n = U.shape[0]
     P = gy.shape[1]
     N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
+    idx3 = np.empty(P, dtype=np.int64)
     for p in range(n):
         k3 = start[p, 2] % N3
+        for m3 in range(P):
+            idx3[m3] = (k3 + m3) % N3
         c0 = 0.0
         c1 = 0.0
         c2 = 0.0
@@ -119,9 +123,7 @@ def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, d
                 v1 = 0.0
                 v2 = 0.0
                 for m3 in range(P):
-                    i3 = k3 + m3
-                    if i3 >= N3:
-                        i3 -= N3
+                    i3 = idx3[m3]
                     w = gz[p, m3]
                     dz = (m3 - u[p, 2]) * hz
                     s0 += w * grid[i1, i2, i3, 0]

@@ -257,7 +257,7 @@ class FarFieldMobility:
         self._pd = np.ascontiguousarray(pl.d)
         self._pr = np.ascontiguousarray(pl.r)
         # the real-space scalars depend only on the pair distances: once per configuration
-        self._fn = np.empty((len(pl), 14))
+        self._fn = np.empty((len(pl), 11))
         er.pair_functions(self._pr, self.table.tab, self.table.h, self._fn)
         self.self_terms = er.self_terms(p.xi)
         # grid and Gaussian stencil
