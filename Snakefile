@@ -1,14 +1,20 @@
-# fsd workflow: simulate -> reduce -> plot (architecture.md).
-# This first version runs the example configurations in config/runs/; the
-# figure targets of the paper are added by the workflow issue.
-
-configfile: "config/config.yaml"
+# fsd workflow: simulate -> reduce -> plot (see workflow/README.md).
+#
+#   snakemake -j2                                  # every figure, config/config.yaml
+#   snakemake -j2 fig_visc                         # one figure
+#   snakemake -j2 --configfile config/ci.yaml      # tiny, for CI
+#
+# The configuration is validated (src/fsd/workflow_config.py) before any job
+# is built; an invalid value stops the workflow with a message naming it.
 
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
+include: "workflow/rules/reduce.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule all:
+    default_target: True
     input:
-        expand("results/runs/{run}.nc", run=RUNS),
+        expand("results/figures/{fig}.{ext}", fig=CFG.figures, ext=("pdf", "png")),

@@ -1,7 +1,69 @@
-from pathlib import Path
+# Configuration, run expansion and wildcard constraints shared by every rule.
+import sys
 
-RUNS = sorted(p.stem for p in Path(config["runs_dir"]).glob("*.yaml"))
+import yaml
+
+import fsd
+from fsd.analysis.figures import module_file
+from fsd.workflow_config import (
+    CURVES,
+    FIGURES,
+    WorkflowConfigError,
+    expand_runs,
+    figure_inputs,
+    load_workflow_config,
+)
+
+# Without --configfile, read the default config/config.yaml (a `configfile:`
+# directive would be merged key by key with --configfile, mixing two configs).
+if "scenes" not in config:
+    with open("config/config.yaml") as _fh:
+        _default = yaml.safe_load(_fh)
+    _default.update(config)
+    config.clear()
+    config.update(_default)
+
+try:
+    CFG = load_workflow_config(dict(config))
+except WorkflowConfigError as _err:
+    raise ValueError(f"\n{_err}") from None
+
+RUNS = expand_runs(CFG)  # "scene/point" -> (Run, run configuration)
+PYTHON = sys.executable
+VERSION = fsd.__version__
 
 
 wildcard_constraints:
-    run="[A-Za-z0-9_.-]+",
+    scene="[a-z][a-z_]*",
+    point="N[0-9]+_[A-Za-z0-9_.]+",
+    fig="fig_[A-Za-z0-9_]+",
+    curve="|".join(CURVES),
+
+
+def scene_of(name):
+    return getattr(CFG.scenes, RUNS[name][0].scene)
+
+
+def run_setting(wildcards, key):
+    """A scene setting (threads, mem_mb, runtime) of the run named by the wildcards."""
+    scene = scene_of(f"{wildcards.scene}/{wildcards.point}")
+    if key == "threads":
+        return scene.threads
+    return getattr(scene.resources, key)
+
+
+def fig_tables(fig, kind, pattern):
+    """The per-run table paths of figure `fig` for one table kind."""
+    return [pattern.format(run=name) for name in figure_inputs(CFG, fig).get(kind, [])]
+
+
+def figure_input(fig):
+    """Inputs of figure `fig`: its plotting module and its merged tables."""
+    kinds = figure_inputs(CFG, fig)
+    out = {"code": module_file(fig)}
+    for kind in kinds:
+        if kind == "runs":
+            out["runs"] = [f"results/runs/{name}.nc" for name in kinds["runs"]]
+        else:
+            out[kind] = f"results/tables/{fig}/{kind}.csv"
+    return out

@@ -1,0 +1,11 @@
+# Local runs (picked up automatically by Snakemake as the workflow-specific profile).
+cores: 2
+rerun-incomplete: true
+printshellcmds: true
+show-failed-logs: true
+default-resources:
+  mem_mb: 2000
+  runtime: 60
+# resources of the whole machine (a 2-core, few-GB box); raise them on bigger hosts
+resources:
+  mem_mb: 6000

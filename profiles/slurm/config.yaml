@@ -1,0 +1,23 @@
+# SLURM cluster profile (needs `pip install -r requirements-slurm.txt`):
+#   snakemake --profile profiles/slurm --configfile config/paper.yaml
+# Run it from a login node inside tmux/screen; set your account and partition.
+executor: slurm
+jobs: 200
+latency-wait: 60
+rerun-incomplete: true
+retries: 1
+printshellcmds: true
+default-resources:
+  slurm_account: "YOUR_ACCOUNT"
+  slurm_partition: "YOUR_PARTITION"
+  mem_mb: 4000
+  runtime: 120
+# per-rule threads and resources on the cluster (the simulate values per scene
+# come from the configuration: scenes.<scene>.threads and .resources)
+set-resources:
+  reduce_curves:
+    mem_mb: 16000
+    runtime: 240
+  reduce_run:
+    mem_mb: 8000
+    runtime: 120

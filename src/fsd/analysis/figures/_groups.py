@@ -1,0 +1,99 @@
+"""Row selections shared by the figures (shakers by (φ, B2), ABPs by ℓ_p)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from . import _style as S
+from .data import load_scalars
+
+
+def table(scalars) -> pd.DataFrame:
+    return load_scalars(scalars)
+
+
+def shakers(df, sheared=True) -> pd.DataFrame:
+    d = df[df["kind"] == "shaker"] if len(df) else df
+    return d[d["shear_rate"] > 0] if sheared and len(d) else d
+
+
+def abps(df, sheared=True) -> pd.DataFrame:
+    d = df[df["kind"] == "abp"] if len(df) else df
+    return d[d["shear_rate"] > 0] if sheared and len(d) else d
+
+
+def col(df, name):
+    """A column as floats (NaN if missing), and its error column."""
+    v = df[name].to_numpy(dtype=float) if name in df else np.full(len(df), np.nan)
+    e = df[f"{name}_err"].to_numpy(dtype=float) if f"{name}_err" in df else np.zeros(len(df))
+    return v, e
+
+
+def by_phi_b2(df):
+    """Yield (phi, B2, rows, style) for every shaker family, coloured by φ."""
+    phis = sorted(df["phi"].unique())
+    cs = dict(zip(phis, S.colors(len(phis))))
+    for (phi, b2), g in df.groupby(["phi", "B2"]):
+        kind = "pullers" if b2 > 0 else "pushers"
+        style = S.shaker_style(b2) | {"color": cs[phi]}
+        label = rf"$\phi={phi:g}$, $B_2={b2:g}$ ({kind})"
+        yield phi, b2, g.sort_values("shear_rate"), style, label
+
+
+def by_ell(df):
+    """Yield (ell_p, rows, style, label) for every ABP family, coloured by ℓ_p."""
+    ells = sorted(df["ell_p"].unique())
+    cs = dict(zip(ells, S.colors(len(ells), "plasma")))
+    for ell, g in df.groupby("ell_p"):
+        yield (
+            ell,
+            g.sort_values("shear_rate"),
+            {"color": cs[ell], "marker": "^"},
+            (rf"$\ell_{{p,0}}/a={ell:.3g}$"),
+        )
+
+
+def log_if_positive(ax, x, y=None):
+    if np.all(np.asarray(x)[np.isfinite(x)] > 0):
+        ax.set_xscale("log")
+    if y is not None and np.all(np.asarray(y)[np.isfinite(y)] > 0):
+        ax.set_yscale("log")
+
+
+def shaker_families(ax, df, quantity, legend=True, **kw):
+    """Plot `quantity` ± error of sheared shakers against Pe (or γ̇τ_a), one line per (φ, B2).
+
+    Returns the x-axis label used.
+    """
+    from .data import shaker_axis
+
+    sh = shakers(df)
+    if not len(sh):
+        S.note(ax, "no sheared shaker runs")
+        return ""
+    x, xerr, label, _ = shaker_axis(sh)
+    sh = sh.assign(_x=x, _xerr=xerr)
+    for _phi, _b2, g, style, lab in by_phi_b2(sh):
+        v, e = col(g, quantity)
+        S.errorbar(ax, g["_x"], v, e, label=lab, **style, **kw)
+    log_if_positive(ax, sh["_x"].to_numpy())
+    ax.set_xlabel(label)
+    if legend:
+        ax.legend(loc="best", ncol=2)
+    return label
+
+
+def abp_families(ax, df, quantity, legend=True, **kw):
+    """Plot `quantity` ± error of sheared ABPs against Pe = γ̇a²/D0, one line per ℓ_p."""
+    ab = abps(df)
+    if not len(ab):
+        S.note(ax, "no sheared ABP runs")
+        return
+    for _ell, g, style, lab in by_ell(ab):
+        v, e = col(g, quantity)
+        S.errorbar(ax, g["Pe"], v, e, label=lab, **style, **kw)
+    log_if_positive(ax, ab["Pe"].to_numpy())
+    ax.set_xlabel(r"Pe $= \dot\gamma a^2/D_0$, $D_0 = U_s^2\tau_r/3$")
+    if legend:
+        ax.legend(loc="best")

@@ -1,0 +1,105 @@
+"""Journal look shared by every figure: sizes, fonts, markers, saving."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+#: double-column width (inches) of a two-panel figure, and its height
+WIDE = (7.0, 2.9)
+RC = {
+    "font.size": 8,
+    "axes.labelsize": 8,
+    "axes.titlesize": 8,
+    "legend.fontsize": 6.5,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "axes.linewidth": 0.6,
+    "xtick.direction": "in",
+    "ytick.direction": "in",
+    "xtick.top": True,
+    "ytick.right": True,
+    "xtick.minor.visible": True,
+    "ytick.minor.visible": True,
+    "lines.linewidth": 1.0,
+    "lines.markersize": 3.5,
+    "errorbar.capsize": 1.5,
+    "legend.frameon": False,
+    "mathtext.fontset": "cm",
+    "font.family": "serif",
+    "savefig.dpi": 200,
+    "pdf.fonttype": 42,
+}
+
+
+def figure(nrows=1, ncols=2, size=WIDE, **kw):
+    with plt.rc_context(RC):
+        fig, axes = plt.subplots(nrows, ncols, figsize=size, constrained_layout=True, **kw)
+    return fig, axes
+
+
+def panel_labels(axes):
+    for k, ax in enumerate(np.atleast_1d(axes).ravel()):
+        ax.text(-0.02, 1.02, f"({'abcdefgh'[k]})", transform=ax.transAxes, ha="right", va="bottom")
+
+
+def colors(n, cmap="viridis"):
+    cm = plt.get_cmap(cmap)
+    return [cm(x) for x in np.linspace(0.0, 0.85, max(n, 1))]
+
+
+def shaker_style(B2: float) -> dict:
+    """Pullers filled circles, pushers open squares (paper convention of two families)."""
+    if B2 > 0:
+        return {"marker": "o", "linestyle": "-"}
+    return {"marker": "s", "linestyle": "--", "markerfacecolor": "white"}
+
+
+def errorbar(ax, x, y, yerr=None, xerr=None, **kw):
+    """Error bars on finite points only; sorted by x."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    yerr = None if yerr is None else np.asarray(yerr, float)
+    xerr = None if xerr is None else np.asarray(xerr, float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    order = np.argsort(x[ok])
+
+    def sel(a):
+        return None if a is None else np.nan_to_num(a[ok][order], nan=0.0)
+
+    with plt.rc_context(RC):
+        return ax.errorbar(x[ok][order], y[ok][order], yerr=sel(yerr), xerr=sel(xerr), **kw)
+
+
+def note(ax, text):
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=7, wrap=True)
+
+
+def save(fig, pdf, png) -> None:
+    for path in (pdf, png):
+        if path is not None:
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+            fig.savefig(path)
+    plt.close(fig)
+
+
+def sphere_array(df, value="P"):
+    """(lon_deg, lat_deg, value) long table -> (lon, lat, V) arrays in radians for pcolormesh."""
+    lons = np.sort(df["lon_deg"].unique())
+    lats = np.sort(df["lat_deg"].unique())
+    piv = df.pivot_table(index="lat_deg", columns="lon_deg", values=value).reindex(
+        index=lats, columns=lons
+    )
+    return np.radians(lons), np.radians(lats), piv.to_numpy()
+
+
+def edges(centres):
+    """Cell edges from centres (for pcolormesh), clipped to the sphere in latitude."""
+    c = np.asarray(centres, float)
+    mid = 0.5 * (c[1:] + c[:-1])
+    return np.concatenate([[c[0] - (mid[0] - c[0])], mid, [c[-1] + (c[-1] - mid[-1])]])

@@ -1,0 +1,174 @@
+"""Table plumbing for the workflow: per-run reductions, merges and loading for the figures.
+
+The observables themselves come from :mod:`fsd.analysis` (``reduce_scalars``,
+``reduce_curves``, ``wide_table``, ``add_rest_normalisation``); this module
+only reads trajectories, writes the CSV tables and selects rows.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ...runs.trajectory import open_trajectory
+from ...tensors import from_pairs
+from .. import tables as T
+from ..rheology import phi_iso, squirmer_strain
+
+__all__ = [
+    "log_to",
+    "reduce_run",
+    "reduce_run_curves",
+    "run_series",
+    "merge_scalars",
+    "merge_long",
+    "load_scalars",
+    "shaker_axis",
+    "ell_p",
+    "closest",
+]
+
+ETA = 1.0 / (6.0 * math.pi)  # a = 1, 6 pi eta a = 1 (physics.md §1)
+
+
+@contextlib.contextmanager
+def log_to(path):
+    """Send stdout and stderr to a log file (for the workflow's thin scripts)."""
+    if path is None:
+        yield
+        return
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w") as fh, contextlib.redirect_stdout(fh), contextlib.redirect_stderr(fh):
+        yield
+
+
+def run_series(ds, max_points: int = 2000) -> pd.DataFrame:
+    """Long time-series table of one run: Φ_int/Φ_iso per sample and its parts per frame.
+
+    ``Phi_int_over_iso`` comes from the per-sample series Φ_int; for shakers
+    the hydrodynamic and interparticle parts (1/V)Σ_i S_i : E_s,i/Φ_iso
+    (paper fig:phi-edi0 inset) come from the per-frame stresslets.  Samples
+    are thinned to at most ``max_points`` evenly spaced rows.
+    """
+    params = T.run_parameters(ds)
+    B2 = params["B2"]
+    iso = phi_iso(params["phi"], B2)
+    scale = 1.0 / iso if iso > 0 else 1.0
+    t = np.asarray(ds["sample_time"].values, dtype=np.float64)
+    step = max(1, int(math.ceil(t.size / max_points)))
+    rows = [
+        pd.DataFrame(
+            {
+                "time": t[::step],
+                "quantity": "Phi_int_over_iso" if iso > 0 else "Phi_int",
+                "value": np.asarray(ds["Phi_int"].values, dtype=np.float64)[::step] * scale,
+            }
+        )
+    ]
+    if iso > 0:
+        L = np.asarray(ds.attrs["box_L"], dtype=np.float64) * np.ones(3)
+        V = float(np.prod(L))
+        tf = np.asarray(ds["time"].values, dtype=np.float64)
+        fstep = max(1, int(math.ceil(tf.size / max_points)))
+        frames = np.arange(0, tf.size, fstep)
+        hyd, inter = np.empty(frames.size), np.empty(frames.size)
+        for k, f in enumerate(frames):
+            es = squirmer_strain(ds["orientation"].isel(frame=int(f)).values, B2)
+            sh = from_pairs(ds["stresslet_hydro"].isel(frame=int(f)).values)
+            si = from_pairs(ds["stresslet_inter"].isel(frame=int(f)).values)
+            hyd[k] = np.einsum("pij,pij->", sh, es) / V * scale
+            inter[k] = np.einsum("pij,pij->", si, es) / V * scale
+        for name, v in (("Phi_hydro_over_iso", hyd), ("Phi_inter_over_iso", inter)):
+            rows.append(pd.DataFrame({"time": tf[frames], "quantity": name, "value": v}))
+    df = pd.concat(rows, ignore_index=True)
+    for k, v in params.items():
+        df[k] = v
+    return df
+
+
+def reduce_run(trajectory, scalars_out, series_out, *, groups: int = 8) -> None:
+    """Scalar table (:func:`fsd.analysis.reduce_scalars`) and time series of one run."""
+    with open_trajectory(trajectory) as ds:
+        T.write_table(T.reduce_scalars(ds, groups=groups), scalars_out)
+        T.write_table(run_series(ds), series_out)
+
+
+def reduce_run_curves(trajectory, outputs: dict, *, stride: int = 1) -> None:
+    """Curve tables (:func:`fsd.analysis.reduce_curves`) of one run; outputs: kind -> path."""
+    with open_trajectory(trajectory) as ds:
+        curves = T.reduce_curves(ds, stride=stride)
+    for kind, path in outputs.items():
+        T.write_table(curves[kind], path)
+
+
+def _log(path, text):
+    if path is not None:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        Path(path).write_text(text + "\n")
+
+
+def merge_scalars(paths, out, log=None) -> pd.DataFrame:
+    """One row per run (:func:`wide_table`) with rest normalisations (:func:`add_rest_normalisation`)."""
+    paths = list(paths)
+    merged = T.merge_tables(paths)
+    wide = T.add_rest_normalisation(T.wide_table(merged)) if len(merged) else pd.DataFrame()
+    T.write_table(wide, out)
+    _log(log, f"merged {len(paths)} scalar tables into {len(wide)} rows: {out}")
+    return wide
+
+
+def merge_long(paths, out, log=None) -> pd.DataFrame:
+    """Concatenate per-run long tables (curves, series)."""
+    paths = list(paths)
+    df = T.merge_tables(paths)
+    T.write_table(df, out)
+    _log(log, f"merged {len(paths)} tables into {len(df)} rows: {out}")
+    return df
+
+
+def load_scalars(path_or_df) -> pd.DataFrame:
+    """A merged scalar table with ``ell_p`` (ABPs, ℓ_p,0/a = (2/3)B1 τ_r) added."""
+    df = path_or_df if isinstance(path_or_df, pd.DataFrame) else pd.read_csv(path_or_df)
+    df = df.copy()
+    if len(df):
+        df["ell_p"] = ell_p(df["B1"], df["tau_r"])
+    return df
+
+
+def ell_p(B1, tau_r):
+    """ℓ_p,0/a = U_s τ_r, U_s = (2/3)B1 (paper tab:ABPs)."""
+    return 2.0 / 3.0 * np.asarray(B1, dtype=float) * np.asarray(tau_r, dtype=float)
+
+
+def closest(values, target):
+    vals = sorted({float(v) for v in values if np.isfinite(v)})
+    if not vals:
+        return None
+    return min(vals, key=lambda v: abs(math.log(v / target)) if v > 0 else math.inf)
+
+
+def shaker_axis(df: pd.DataFrame):
+    """x values for shaker plots against Pe: (x, xerr, label, is_pe).
+
+    Pe = γ̇a²/D0 (:func:`add_rest_normalisation`) is used when every sheared
+    shaker row has a resolved D0 (Pe > 2σ).  Otherwise (e.g. free-draining
+    runs, where shakers do not diffuse) the axis is γ̇τ_a, τ_a = a/|B2|, and
+    the label says so.
+    """
+    if "Pe" in df.columns:
+        pe = df["Pe"].to_numpy(dtype=float)
+        err = df.get("Pe_err", pd.Series(np.zeros(len(df)))).to_numpy(dtype=float)
+        ok = np.isfinite(pe) & (pe > 0) & (np.nan_to_num(err, nan=np.inf) < 0.5 * pe)
+        if len(df) and ok.all():
+            return pe, err, r"Pe $= \dot\gamma a^2/D_0$", True
+    x = df["shear_rate"].to_numpy(dtype=float) / np.abs(df["B2"].to_numpy(dtype=float))
+    return x, np.zeros_like(x), r"$\dot\gamma\tau_a$  ($D_0$ unresolved: no Pe)", False
+
+
+def print_summary(name: str, df: pd.DataFrame, file=None) -> None:
+    print(f"{name}: {len(df)} rows", file=file or sys.stdout)

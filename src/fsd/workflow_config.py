@@ -1,0 +1,375 @@
+"""The workflow configuration: schema, expansion into run configurations, figure inputs.
+
+A workflow configuration (``config/config.yaml``, ``config/paper.yaml``,
+``config/ci.yaml``) names *scenes*.  A scene is a parameter study with one set
+of run settings (N, model level, Δt, run length, output cadence): the product
+of its volume fractions, squirmer cases, shear rates and seeds.  Each product
+point is one run, with a clean name (numbers formatted explicitly, no float
+noise) and a run configuration that :func:`fsd.runs.config.validate` accepts.
+
+Validation happens before the workflow builds any job; every error names the
+offending key, e.g. ``scenes.shakers.dt``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .runs.config import ConfigError, validate
+
+__all__ = [
+    "WorkflowConfigError",
+    "WorkflowConfig",
+    "Scene",
+    "Case",
+    "Run",
+    "SCENES",
+    "FIGURES",
+    "CURVES",
+    "load_workflow_config",
+    "number",
+    "expand_runs",
+    "figure_inputs",
+    "write_run_config",
+]
+
+#: Scene names the figures know about.
+SCENES = ("shakers", "shakers_rest", "abps", "passive", "size")
+
+#: Curve tables of :func:`fsd.analysis.tables.reduce_curves`.
+CURVES = ("rdf", "contact_mu", "shear_plane", "contact_directions", "orientation")
+
+#: Figure targets (paper labels) and the scenes each one reads.
+FIGURES: dict[str, tuple[str, ...]] = {
+    "fig_snaps": ("shakers",),
+    "fig_phi_edi0": ("shakers", "shakers_rest"),
+    "fig_Pe_edi": ("shakers",),
+    "fig_visc": ("shakers", "passive"),
+    "fig_visc_phi10": ("shakers", "abps"),
+    "fig_nsd": ("shakers", "abps"),
+    "fig_pxpy": ("shakers",),
+    "fig_ori": ("shakers", "abps"),
+    "fig_map_ori": ("shakers",),
+    "fig_gr": ("shakers", "abps"),
+    "fig_adf_shear": ("shakers",),
+    "fig_map_ori_r": ("shakers", "abps"),
+    "fig_eta_N": ("size",),
+}
+
+
+class WorkflowConfigError(ValueError):
+    """A workflow configuration that cannot be used, with a message naming the key."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Case(_Strict):
+    """One kind of particle: squirming modes and reorientation time (paper tab:shakers/ABPs)."""
+
+    B1: float = Field(0.0, allow_inf_nan=False, description="swimming mode")
+    B2: float = Field(0.0, allow_inf_nan=False, description="stresslet mode, > 0 pullers")
+    C1: float = Field(0.0, allow_inf_nan=False)
+    tau_r: float | None = Field(None, gt=0, description="ABP reorientation time; null: none")
+
+
+class Output(_Strict):
+    frame_every: int = Field(100, ge=1)
+    series_every: int = Field(1, ge=1)
+    checkpoint_every: int = Field(1000, ge=1)
+
+
+class Repulsion(_Strict):
+    F0: float = Field(10.0, ge=0, allow_inf_nan=False)
+    kappa: float = Field(100.0, gt=0, allow_inf_nan=False)
+
+
+class Resources(_Strict):
+    mem_mb: int = Field(2000, ge=100, description="memory per simulate job (MB)")
+    runtime: int = Field(60, ge=1, description="wall time per simulate job (minutes)")
+
+
+class Scene(_Strict):
+    """A parameter study: the product phi × cases × shear_rate × seeds, one run each."""
+
+    description: str = ""
+    model: Literal["none", "farfield", "fsd"] = Field(
+        ..., description="hydrodynamic model level (the paper uses fsd)"
+    )
+    N: list[int] = Field(..., min_length=1, description="particle numbers")
+    phi: list[float] = Field(..., min_length=1, description="volume fractions")
+    cases: list[Case] = Field(..., min_length=1)
+    shear_rate: list[float] = Field(..., min_length=1)
+    seeds: list[int] = Field([1], min_length=1)
+    rest_seeds: list[int] | None = Field(
+        None, description="seeds of the shear_rate = 0 runs (initial conditions); default seeds"
+    )
+    dt: float = Field(1e-3, gt=0, allow_inf_nan=False)
+    t_end: float = Field(10.0, gt=0, allow_inf_nan=False)
+    integrator: Literal["euler", "heun", "adaptive"] = "euler"
+    tolerance: float = Field(1e-3, gt=0, lt=1)
+    repulsion: Repulsion = Repulsion()
+    output: Output = Output()
+    threads: int = Field(1, ge=1, le=256, description="threads per simulate job")
+    resources: Resources = Resources()
+    structure_stride: int = Field(1, ge=1, description="use every n-th steady frame for g(r)")
+
+    @model_validator(mode="after")
+    def _lists(self):
+        for name in ("phi", "shear_rate"):
+            vals = getattr(self, name)
+            if len({number(v) for v in vals}) != len(vals):
+                raise ValueError(f"{name} has repeated values: {vals}")
+        for v in self.N:
+            if v < 2:
+                raise ValueError(f"N = {v}: needs at least 2 particles")
+        return self
+
+
+class Scenes(_Strict):
+    shakers: Scene | None = None
+    shakers_rest: Scene | None = None
+    abps: Scene | None = None
+    passive: Scene | None = None
+    size: Scene | None = None
+
+
+class Reduce(_Strict):
+    groups: int = Field(8, ge=2, description="particle groups of the MSD jackknife")
+
+
+class WorkflowConfig(_Strict):
+    """The whole workflow configuration."""
+
+    description: str = ""
+    scenes: Scenes
+    figures: list[str] = Field(default_factory=lambda: list(FIGURES))
+    reduce: Reduce = Reduce()
+
+    @model_validator(mode="after")
+    def _figures(self):
+        for fig in self.figures:
+            if fig not in FIGURES:
+                raise ValueError(f"unknown figure {fig!r} (known: {', '.join(FIGURES)})")
+            for scene in FIGURES[fig]:
+                if scene == "shakers_rest":
+                    continue  # optional: extra volume fractions at rest
+                if getattr(self.scenes, scene) is None:
+                    raise ValueError(f"figure {fig} needs scene {scene!r}, which is not configured")
+        return self
+
+
+def _format_errors(err: ValidationError) -> str:
+    lines = []
+    for e in err.errors():
+        field = ".".join(str(p) for p in e["loc"]) or "(top level)"
+        if e["type"] == "extra_forbidden":
+            lines.append(f"unknown key '{field}'")
+        else:
+            lines.append(f"'{field}' = {e.get('input')!r}: {e['msg']}")
+    return "invalid workflow configuration:\n  " + "\n  ".join(lines)
+
+
+def load_workflow_config(data: Any) -> WorkflowConfig:
+    """Validate a workflow configuration (a mapping, or a YAML path) and every run it implies.
+
+    Raises :class:`WorkflowConfigError` naming the offending key.
+    """
+    if isinstance(data, WorkflowConfig):
+        return data
+    if not isinstance(data, dict):
+        with open(data) as fh:
+            data = yaml.safe_load(fh)
+    if not isinstance(data, dict):
+        raise WorkflowConfigError("invalid workflow configuration: expected a mapping")
+    try:
+        cfg = WorkflowConfig.model_validate(data)
+    except ValidationError as err:
+        raise WorkflowConfigError(_format_errors(err)) from None
+    expand_runs(cfg)  # every run configuration must validate too
+    return cfg
+
+
+# -- run names and expansion ----------------------------------------------
+
+
+def number(x) -> str:
+    """A clean, path-safe text for a number: 6 significant digits, 'm' for minus, 'inf'."""
+    if x is None or (isinstance(x, float) and math.isinf(x)):
+        return "inf"
+    if isinstance(x, bool):
+        raise TypeError("number: not a number")
+    if isinstance(x, int):
+        s = str(x)
+    else:
+        s = f"{float(x):.6g}"
+        if s == "-0":
+            s = "0"
+    return s.replace("-", "m").replace("+", "")
+
+
+@dataclass(frozen=True)
+class Run:
+    """One parameter point of a scene."""
+
+    scene: str
+    N: int
+    phi: float
+    case: Case
+    shear_rate: float
+    seed: int
+
+    @property
+    def point(self) -> str:
+        c = self.case
+        return (
+            f"N{self.N}_phi{number(self.phi)}_B1{number(c.B1)}_B2{number(c.B2)}"
+            f"_tr{number(c.tau_r)}_gd{number(self.shear_rate)}_s{self.seed}"
+        )
+
+    @property
+    def name(self) -> str:
+        return f"{self.scene}/{self.point}"
+
+    @property
+    def kind(self) -> str:
+        if self.case.B1 != 0 and self.case.tau_r is not None:
+            return "abp"
+        return "shaker" if self.case.B2 != 0 else "passive"
+
+
+def _scene_runs(name: str, scene: Scene) -> list[Run]:
+    runs = []
+    for N in scene.N:
+        for phi in scene.phi:
+            for case in scene.cases:
+                for gd in scene.shear_rate:
+                    seeds = scene.rest_seeds if (gd == 0 and scene.rest_seeds) else scene.seeds
+                    for seed in seeds:
+                        runs.append(Run(name, N, phi, case, gd, seed))
+    return runs
+
+
+def run_config(run: Run, scene: Scene) -> dict:
+    """The run configuration (``fsd.runs.config`` keys) of one run."""
+    c = run.case
+    return {
+        "N": int(run.N),
+        "phi": float(run.phi),
+        "squirmer": {"B1": float(c.B1), "B2": float(c.B2), "C1": float(c.C1), "tau_r": c.tau_r},
+        "shear_rate": float(run.shear_rate),
+        "repulsion": scene.repulsion.model_dump(),
+        "model": scene.model,
+        "tolerance": float(scene.tolerance),
+        "integrator": scene.integrator,
+        "dt": float(scene.dt),
+        "t_end": float(scene.t_end),
+        "output": scene.output.model_dump(),
+        "seed": int(run.seed),
+    }
+
+
+def expand_runs(cfg: WorkflowConfig) -> dict[str, tuple[Run, dict]]:
+    """Every run of every configured scene: name -> (Run, run configuration dict).
+
+    Each run configuration is validated; an invalid one raises
+    :class:`WorkflowConfigError` naming the scene and the run key.
+    """
+    out: dict[str, tuple[Run, dict]] = {}
+    for name in SCENES:
+        scene = getattr(cfg.scenes, name)
+        if scene is None:
+            continue
+        for run in _scene_runs(name, scene):
+            if run.name in out:
+                raise WorkflowConfigError(
+                    f"invalid workflow configuration: scenes.{name} gives run {run.point} twice "
+                    "(repeated case or seed)"
+                )
+            rc = run_config(run, scene)
+            try:
+                validate(rc, f"scenes.{name} (run {run.point})")
+            except ConfigError as err:
+                raise WorkflowConfigError(
+                    str(err).replace("field '", f"field 'scenes.{name}.")
+                ) from None
+            out[run.name] = (run, rc)
+    return out
+
+
+def write_run_config(path, config: dict, log=None) -> None:
+    """Write one run configuration as YAML (keys in the documented order)."""
+    with open(path, "w") as fh:
+        fh.write("# written by the fsd workflow (config -> results/configs); do not edit\n")
+        yaml.safe_dump(config, fh, sort_keys=False)
+    if log is not None:
+        with open(log, "w") as fh:
+            fh.write(f"wrote {path}\n")
+
+
+# -- which runs each figure reads ----------------------------------------
+
+
+def _closest(values, target):
+    values = sorted(set(values))
+    return min(values, key=lambda v: abs(v - target)) if values else None
+
+
+def figure_inputs(cfg: WorkflowConfig, fig: str) -> dict[str, list[str]]:
+    """Run names a figure reads, per table kind.
+
+    Keys: ``scalars`` (per-run scalar tables), ``series`` (per-run time
+    series), ``runs`` (trajectories), and each curve kind of :data:`CURVES`.
+    Selections follow the paper's captions (e.g. fig:map-ori at φ = 20 %),
+    using the configured value closest to the paper's.
+    """
+    runs = [r for r, _ in expand_runs(cfg).values()]
+    scenes = FIGURES[fig]
+    mine = [r for r in runs if r.scene in scenes]
+    out: dict[str, list[str]] = {}
+
+    def names(rs):
+        return sorted(r.name for r in rs)
+
+    def at_phi(rs, target):
+        p = _closest([r.phi for r in rs], target)
+        return [r for r in rs if r.phi == p]
+
+    shakers = [r for r in mine if r.scene == "shakers"]
+    abps = [r for r in mine if r.scene == "abps"]
+    if fig == "fig_snaps":
+        pullers = [r for r in shakers if r.case.B2 > 0]
+        b2 = _closest([r.case.B2 for r in pullers], 0.2)
+        sel = [r for r in pullers if r.case.B2 == b2]
+        gd = _closest([r.shear_rate for r in sel], 0.1)
+        sel = [r for r in sel if r.shear_rate == gd and r.seed == min(x.seed for x in sel)]
+        phis = sorted({r.phi for r in sel})
+        chosen = {_closest(phis, t) for t in (0.1, 0.2, 0.4)}
+        out["runs"] = names(r for r in sel if r.phi in chosen)
+    elif fig == "fig_phi_edi0":
+        rest = [r for r in mine if r.shear_rate == 0]
+        out["scalars"] = names(rest)
+        b2 = [abs(r.case.B2) for r in rest]
+        big = max(b2) if b2 else 0.0
+        phis = sorted({r.phi for r in rest if abs(r.case.B2) == big})
+        ends = {phis[0], phis[-1]} if phis else set()
+        out["series"] = names(r for r in rest if abs(r.case.B2) == big and r.phi in ends)
+    elif fig in ("fig_map_ori",):
+        out["orientation"] = names(at_phi(shakers, 0.2))
+    elif fig == "fig_gr":
+        sel = at_phi(shakers, 0.1) + abps
+        out["rdf"] = names(sel)
+        out["contact_mu"] = names(sel)
+    elif fig == "fig_adf_shear":
+        out["shear_plane"] = names(at_phi(shakers, 0.1))
+    elif fig == "fig_map_ori_r":
+        out["contact_directions"] = names(at_phi(shakers, 0.1) + abps)
+    else:
+        out["scalars"] = names(mine)
+    return out

@@ -1,0 +1,88 @@
+# Reductions: one table per run, then merged tables per figure (merges run inside
+# the Snakemake process: they are small, and a new Python per merge costs more).
+
+
+rule reduce_run:
+    """Scalar observables (steady means with errors) and time series of one run."""
+    input:
+        "results/runs/{scene}/{point}.nc",
+    output:
+        scalars="results/tables/runs/{scene}/{point}/scalars.csv",
+        series="results/tables/runs/{scene}/{point}/series.csv",
+    log:
+        "results/logs/reduce/{scene}/{point}.log",
+    params:
+        version=VERSION,
+        groups=CFG.reduce.groups,
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    conda:
+        "../envs/fsd.yaml"
+    script:
+        "../scripts/reduce_run.py"
+
+
+rule reduce_curves:
+    """Curve tables of one run: g(r), p.r near contact, g(r, theta), P(r), P(p)."""
+    input:
+        "results/runs/{scene}/{point}.nc",
+    output:
+        expand("results/tables/runs/{{scene}}/{{point}}/{curve}.csv", curve=CURVES),
+    log:
+        "results/logs/reduce_curves/{scene}/{point}.log",
+    params:
+        version=VERSION,
+        stride=lambda wc: getattr(CFG.scenes, wc.scene).structure_stride,
+    resources:
+        mem_mb=4000,
+        runtime=60,
+    conda:
+        "../envs/fsd.yaml"
+    script:
+        "../scripts/reduce_curves.py"
+
+
+rule merge_scalars:
+    """One row per run, with the rest-state normalisations (Phi_0, Pi_0, Pe)."""
+    input:
+        lambda wc: fig_tables(wc.fig, "scalars", "results/tables/runs/{run}/scalars.csv"),
+    output:
+        "results/tables/{fig}/scalars.csv",
+    log:
+        "results/logs/merge/{fig}/scalars.log",
+    localrule: True
+    run:
+        from fsd.analysis.figures.data import merge_scalars
+
+        merge_scalars(list(input), output[0], log=log[0])
+
+
+rule merge_series:
+    """Time series of the runs a figure shows."""
+    input:
+        lambda wc: fig_tables(wc.fig, "series", "results/tables/runs/{run}/series.csv"),
+    output:
+        "results/tables/{fig}/series.csv",
+    log:
+        "results/logs/merge/{fig}/series.log",
+    localrule: True
+    run:
+        from fsd.analysis.figures.data import merge_long
+
+        merge_long(list(input), output[0], log=log[0])
+
+
+rule merge_curve:
+    """One curve table (e.g. g(r)) of every run a figure shows."""
+    input:
+        lambda wc: fig_tables(wc.fig, wc.curve, f"results/tables/runs/{{run}}/{wc.curve}.csv"),
+    output:
+        "results/tables/{fig}/{curve}.csv",
+    log:
+        "results/logs/merge/{fig}/{curve}.log",
+    localrule: True
+    run:
+        from fsd.analysis.figures.data import merge_long
+
+        merge_long(list(input), output[0], log=log[0])

@@ -1,0 +1,9 @@
+"""Thin wrapper: figure fig_phi_edi0 (fsd.analysis.figures.fig_phi_edi0)."""
+
+from fsd.analysis.figures import fig_phi_edi0
+from fsd.analysis.figures.data import log_to
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with log_to(sm.log[0]):
+    tables = {k: v for k, v in sm.input.items() if k != "code"}
+    fig_phi_edi0(**tables, pdf=sm.output.pdf, png=sm.output.png)
