@@ -252,13 +252,7 @@ class FarFieldMobility:
         self.table = real_space_table(p.xi, p.r_cut)
         pl = box.pairs(x, p.r_cut)
         self.pairs = pl
-        self._pi = np.ascontiguousarray(pl.i.astype(np.int64))
-        self._pj = np.ascontiguousarray(pl.j.astype(np.int64))
-        self._pd = np.ascontiguousarray(pl.d)
-        self._pr = np.ascontiguousarray(pl.r)
-        # the real-space scalars depend only on the pair distances: once per configuration
-        self._fn = np.empty((len(pl), 11))
-        er.pair_functions(self._pr, self.table.tab, self.table.h, self._fn)
+
         self.self_terms = er.self_terms(p.xi)
         # grid and Gaussian stencil
         N1, N2, N3 = p.grid
@@ -272,6 +266,18 @@ class FarFieldMobility:
         cell = np.floor(s * np.array(p.grid)).astype(np.int64)
         self._perm = np.lexsort((cell[:, 2], cell[:, 1], cell[:, 0]))
         s = np.ascontiguousarray(s[self._perm])
+        # pairs in the same order, sorted by their first particle
+        inv = np.empty(n, dtype=np.int64)
+        inv[self._perm] = np.arange(n)
+        pi, pj = inv[pl.i], inv[pl.j]
+        order = np.argsort(np.minimum(pi, pj), kind="stable")
+        self._pi = np.ascontiguousarray(pi[order])
+        self._pj = np.ascontiguousarray(pj[order])
+        self._pd = np.ascontiguousarray(pl.d[order])
+        self._pr = np.ascontiguousarray(pl.r[order])
+        # the real-space scalars depend only on the pair distances: once per configuration
+        self._fn = np.empty((len(pl), 11))
+        er.pair_functions(self._pr, self.table.tab, self.table.h, self._fn)
         self._start = np.empty((n, 3), dtype=np.int64)
         self._u = np.empty((n, 3))
         self._start1 = np.empty((n, P), dtype=np.int64)
@@ -312,14 +318,14 @@ class FarFieldMobility:
     def _apply_packed(self, y):
         n = self.n
         t0 = time.perf_counter()
+        # every internal array is in grid order (self._perm): memory locality
+        yp = np.ascontiguousarray(y[self._perm])
         F = np.empty((n, 3))
         D = np.empty((n, 3, 3))
-        er.sources(y, self._basis, F, D)
+        er.sources(yp, self._basis, F, D)
         grid = self._rarr
         grid[...] = 0.0
-        perm = self._perm
-        sp.spread(F[perm], D[perm], *self._stencil, *self._h,
-                  self._kappa, grid)  # fmt: skip
+        sp.spread(F, D, *self._stencil, *self._h, self._kappa, grid)
         t1 = time.perf_counter()
         self._fwd.execute()
         t2 = time.perf_counter()
@@ -327,19 +333,16 @@ class FarFieldMobility:
         t3 = time.perf_counter()
         self._bwd.execute()
         t4 = time.perf_counter()
-        Up = np.empty((n, 3))
-        Gp = np.empty((n, 3, 3))
-        sp.interpolate(grid, *self._stencil, *self._h,
-                       self._kappa, self._dV, Up, Gp)  # fmt: skip
         U = np.empty((n, 3))
         G = np.empty((n, 3, 3))
-        U[perm] = Up
-        G[perm] = Gp
+        sp.interpolate(grid, *self._stencil, *self._h, self._kappa, self._dV, U, G)
         t5 = time.perf_counter()
         er.real_space_sum_pre(self._pi, self._pj, self._pd, self._fn, F, D, U, G)
+        outp = np.empty((n, 11))
+        er.outputs(U, G, self._basis, outp)
+        er.add_self(yp, *self.self_terms, outp)
         out = np.empty((n, 11))
-        er.outputs(U, G, self._basis, out)
-        er.add_self(y, *self.self_terms, out)
+        out[self._perm] = outp
         t6 = time.perf_counter()
         self.timings = {
             "spread": t1 - t0,
