@@ -37,8 +37,10 @@ import numpy as np
 import fsd.runs.driver as driver
 from fsd.analysis.orientation import orientation_observables
 from fsd.analysis.rheology import stress_observables
+from fsd.analysis.steady import block_average
 from fsd.runs.driver import RunError, run
 from fsd.runs.trajectory import open_trajectory
+from fsd.tensors import from_pairs
 
 #: (label, B2, shear rate) of the issue's cases
 CASES = {
@@ -52,6 +54,7 @@ CASES = {
 }
 SAMPLE_EVERY = 0.05  # time between samples and frames (a multiple of every step of the map)
 OBSERVABLES = ("eta_r", "Phi_int", "pxpy")
+ETA = 1.0 / (6.0 * math.pi)
 
 
 class _Counter:
@@ -129,10 +132,25 @@ def one_run(args, phi, B2, gd, model, integrator, dt, tol, workdir):
             ):
                 row[name] = math.nan if est is None else est.value
                 row[name + "_se"] = math.nan if est is None else est.stderr
+            row["_series"] = _series(ds, t_skip, gd)
     shutil.rmtree(out.with_name(out.name + ".parts"), ignore_errors=True)
     if out.exists():
         out.unlink()
     return row
+
+
+def _series(ds, t_skip, gd):
+    """The per-sample (η_r, Φ_int) and per-frame ⟨p_x p_y⟩ series of the steady window."""
+    ts = ds["sample_time"].values
+    keep = ts >= t_skip
+    st = from_pairs(ds["stress_hydro"].values[keep] + ds["stress_inter"].values[keep])
+    out = {"Phi_int": ds["Phi_int"].values[keep]}
+    out["eta_r"] = 1.0 + st[:, 0, 1] / (ETA * gd) if gd > 0 else None
+    tf = ds["time"].values
+    p = ds["orientation"].values[tf >= t_skip]
+    out["pxpy"] = np.mean(p[:, :, 0] * p[:, :, 1], axis=1)
+    out["_times"] = (np.round(ts[keep] / SAMPLE_EVERY), np.round(tf[tf >= t_skip] / SAMPLE_EVERY))
+    return out
 
 
 def main(argv=None):
@@ -145,6 +163,7 @@ def main(argv=None):
     ap.add_argument("--levels", default="none", help="model levels: none,farfield,fsd")
     ap.add_argument("--integrators", default="euler,heun,adaptive")
     ap.add_argument("--dts", default="0.001,0.002,0.005,0.01,0.025,0.05")
+    ap.add_argument("--heun-dts", default=None, help="steps of heun (default: --dts)")
     ap.add_argument("--tolerances", default="1e-3,1e-2", help="adaptive.tolerance values")
     ap.add_argument("--dt-max", type=float, default=0.05, help="adaptive.dt_max")
     ap.add_argument("--seed", type=int, default=3)
@@ -153,6 +172,7 @@ def main(argv=None):
 
     phis = [float(v) for v in args.phis.split(",")]
     dts = sorted(float(v) for v in args.dts.split(","))
+    heun_dts = dts if args.heun_dts is None else [float(v) for v in args.heun_dts.split(",")]
     tols = [float(v) for v in args.tolerances.split(",")]
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -168,7 +188,8 @@ def main(argv=None):
                         if integ == "adaptive":
                             cells += [(integ, dts[0], tol) for tol in tols]
                         else:
-                            cells += [(integ, dt, math.nan) for dt in dts]
+                            steps = heun_dts if integ == "heun" else dts
+                            cells += [(integ, dt, math.nan) for dt in steps]
                     ref = None
                     # the reference (Euler at the smallest step) first
                     cells.sort(key=lambda c: c[0] != "euler" or c[1] != dts[0])
@@ -199,6 +220,12 @@ def _compare(r, ref):
         d = r[name] - ref[name]
         e = math.hypot(r[name + "_se"], ref[name + "_se"]) if r is not ref else 0.0
         r["d_" + name], r["d_" + name + "_err"] = d, e
+        # paired error: block average of the difference series on the common time grid
+        a, b = r["_series"], ref["_series"]
+        k = 1 if name == "pxpy" else 0
+        r["d_" + name + "_paired"] = math.nan
+        if a[name] is not None and np.array_equal(a["_times"][k], b["_times"][k]):
+            r["d_" + name + "_paired"] = block_average(a[name] - b[name]).stderr
         if math.isfinite(d) and r is not ref:
             within = within and abs(d) <= 2.0 * e
     r["within_2se"] = within
@@ -208,9 +235,9 @@ COLUMNS = [
     "case", "phi", "B2", "shear_rate", "model", "integrator", "dt", "tolerance", "N", "t_end",
     "outcome", "t_reached", "min_gap", "retries", "mean_dt", "solves", "solves_per_time",
     "wall_per_time", "speedup_solves",
-    "eta_r", "eta_r_se", "d_eta_r", "d_eta_r_err",
-    "Phi_int", "Phi_int_se", "d_Phi_int", "d_Phi_int_err",
-    "pxpy", "pxpy_se", "d_pxpy", "d_pxpy_err", "within_2se", "cause",
+    "eta_r", "eta_r_se", "d_eta_r", "d_eta_r_err", "d_eta_r_paired",
+    "Phi_int", "Phi_int_se", "d_Phi_int", "d_Phi_int_err", "d_Phi_int_paired",
+    "pxpy", "pxpy_se", "d_pxpy", "d_pxpy_err", "d_pxpy_paired", "within_2se", "cause",
 ]  # fmt: skip
 
 
@@ -243,7 +270,10 @@ def _write(out: Path, rows, args):
         "",
         f"N = {args.N}, t_end = {args.t_end}, steady window t >= {args.skip * args.t_end:g}, "
         f"seed {args.seed}. Reference: Euler at the smallest step of each case. "
-        "Differences are value - reference ± (quadrature sum of the block-average errors); "
+        "Differences are value - reference ± (quadrature sum of the block-average errors of "
+        "the two means); 'paired' is the block-average error of the difference series on the "
+        "common time grid (same seed and packing: it resolves a systematic step error "
+        "that the quadrature error hides); "
         "'ok' means all three within 2 standard errors. Adaptive rows: dt = first step, "
         "mean_dt the mean accepted step.",
         "",
@@ -256,7 +286,10 @@ def _write(out: Path, rows, args):
         def d(n, r=r):
             if r["outcome"] != "stable" or not math.isfinite(r.get("d_" + n, math.nan)):
                 return ""
-            return f"{r['d_' + n]:.3g} ± {r['d_' + n + '_err']:.2g}"
+            return (
+                f"{r['d_' + n]:.3g} ± {r['d_' + n + '_err']:.2g} "
+                f"(paired {r.get('d_' + n + '_paired', math.nan):.2g})"
+            )
 
         tol = "" if math.isnan(r["tolerance"]) else f"{r['tolerance']:g}"
         outcome = r["outcome"]
