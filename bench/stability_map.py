@@ -168,7 +168,22 @@ def main(argv=None):
     ap.add_argument("--dt-max", type=float, default=0.05, help="adaptive.dt_max")
     ap.add_argument("--seed", type=int, default=3)
     ap.add_argument("--out", default="results/bench/stability")
+    ap.add_argument(
+        "--merge", nargs="+", default=None, help="only merge these CSV files into --out"
+    )
     args = ap.parse_args(argv)
+    if args.merge:
+        rows = []
+        for path in args.merge:
+            with open(path, newline="") as f:
+                got = [_typed(r) for r in csv.DictReader(f)]
+            for r in got:  # recomputed; the reference of a case is its first row
+                ref = next(q for q in got if (q["model"], q["phi"], q["case"]) == (
+                    r["model"], r["phi"], r["case"]))  # fmt: skip
+                r["within_2se"] = ref["outcome"] == "stable" and _within(r)
+            rows += got
+        _write(Path(args.out), rows, args, merged=args.merge)
+        return 0
 
     phis = [float(v) for v in args.phis.split(",")]
     dts = sorted(float(v) for v in args.dts.split(","))
@@ -212,7 +227,7 @@ def main(argv=None):
 
 def _compare(r, ref):
     r["speedup_solves"] = ref["solves_per_time"] / r["solves_per_time"]
-    within = r["outcome"] == "stable" and ref["outcome"] == "stable"
+    within = ref["outcome"] == "stable"
     for name in OBSERVABLES:
         if r["outcome"] != "stable" or ref["outcome"] != "stable":
             r["d_" + name] = r["d_" + name + "_err"] = math.nan
@@ -226,9 +241,19 @@ def _compare(r, ref):
         r["d_" + name + "_paired"] = math.nan
         if a[name] is not None and np.array_equal(a["_times"][k], b["_times"][k]):
             r["d_" + name + "_paired"] = block_average(a[name] - b[name]).stderr
-        if math.isfinite(d) and r is not ref:
-            within = within and abs(d) <= 2.0 * e
-    r["within_2se"] = within
+    r["within_2se"] = within and _within(r)
+
+
+def _within(r):
+    """All finite differences within 2 s.e. (or at rounding level when s.e. = 0,
+    as for the constant series of shakers at rest without noise)."""
+    if r["outcome"] != "stable":
+        return False
+    for name in OBSERVABLES:
+        d, e = r.get("d_" + name, math.nan), r.get("d_" + name + "_err", math.nan)
+        if math.isfinite(d) and abs(d) > 2.0 * e + 1e-9 * max(abs(r[name]), 1e-300):
+            return False
+    return True
 
 
 COLUMNS = [
@@ -257,7 +282,22 @@ def _line(r):
     return s
 
 
-def _write(out: Path, rows, args):
+def _typed(r):
+    out = {}
+    for k, v in r.items():
+        if k in ("case", "model", "integrator", "outcome", "cause"):
+            out[k] = v
+        elif k == "within_2se":
+            continue
+        else:
+            try:
+                out[k] = float(v) if v != "" else math.nan
+            except ValueError:
+                out[k] = v
+    return out
+
+
+def _write(out: Path, rows, args, merged=None):
     with open(out.with_suffix(".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
         w.writeheader()
@@ -268,8 +308,14 @@ def _write(out: Path, rows, args):
         "",
         f"Command: `python bench/stability_map.py {' '.join(sys.argv[1:])}`",
         "",
-        f"N = {args.N}, t_end = {args.t_end}, steady window t >= {args.skip * args.t_end:g}, "
-        f"seed {args.seed}. Reference: Euler at the smallest step of each case. "
+        (
+            f"N = {args.N}, t_end = {args.t_end}, steady window t >= {args.skip * args.t_end:g}, "
+            f"seed {args.seed}. "
+            if merged is None
+            else "Merged maps: N and t_end per row in the CSV; steady window t >= "
+            f"{args.skip:g} t_end. "
+        )
+        + "Reference: Euler at the smallest step of each case. "
         "Differences are value - reference ± (quadrature sum of the block-average errors of "
         "the two means); 'paired' is the block-average error of the difference series on the "
         "common time grid (same seed and packing: it resolves a systematic step error "
@@ -302,7 +348,46 @@ def _write(out: Path, rows, args):
             f"{r['wall_per_time']:.3g} | {d('eta_r')} | {d('Phi_int')} | {d('pxpy')} | "
             f"{'ok' if r['within_2se'] else ''} |"
         )
+    lines += ["", *_grid(rows)]
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+
+
+def _cell(r):
+    if r["integrator"] == "adaptive":
+        return f"A tol={r['tolerance']:g}"
+    return f"{r['integrator'][0].upper()} {r['dt']:g}"
+
+
+def _grid(rows):
+    """Outcome grid: S stable and within 2 s.e. of the reference, S* stable but not
+    within, O overlap, N NaN, F solver failure, with solves per unit time."""
+    cells = list(dict.fromkeys(_cell(r) for r in rows))
+    keys = list(dict.fromkeys((r["model"], r["phi"], r["case"]) for r in rows))
+    code = {"stable": "S", "overlap": "O", "nan": "N", "solver": "F"}
+    out = [
+        "## Outcome grid",
+        "",
+        "S: stable, all observables within 2 s.e. of the reference; S*: stable, not within; "
+        "O: overlap beyond max_overlap; N: NaN; F: solver failure; D: adaptive step at "
+        "dt_min. In brackets: solves per unit time.",
+        "",
+        "| model | phi | case | " + " | ".join(cells) + " |",
+        "|---|---|---|" + "---|" * len(cells),
+    ]
+    for k in keys:
+        got = {_cell(r): r for r in rows if (r["model"], r["phi"], r["case"]) == k}
+        vals = []
+        for c in cells:
+            r = got.get(c)
+            if r is None:
+                vals.append("")
+                continue
+            o = code.get(r["outcome"], "D" if r["outcome"] == "dt_min" else "?")
+            if o == "S" and not r["within_2se"]:
+                o = "S*"
+            vals.append(f"{o} ({r['solves_per_time']:.0f})")
+        out.append(f"| {k[0]} | {k[1]:g} | {k[2]} | " + " | ".join(vals) + " |")
+    return out
 
 
 if __name__ == "__main__":
