@@ -257,3 +257,14 @@ def test_non_cubic_box_matches_direct():
     M = DirectEwald(x, box).matrix
     y = rng.standard_normal(11 * len(x))
     assert _rel(ff.FarFieldMobility(x, box, tol=1e-4).matvec(y), M @ y) < 1e-4
+
+
+def test_wide_box_large_tilt_matches_direct():
+    """Lx = 12 > Ly = 7: the Lees–Edwards tilt wraps to ±Lx/(2Ly), here 0.75."""
+    rng = np.random.default_rng(13)
+    box = Box((12.0, 7.0, 8.0), 0.75)
+    assert box.tilt == pytest.approx(0.75)
+    x = rng.uniform(0, 1, (12, 3)) @ box.lattice.T
+    M = DirectEwald(x, box).matrix
+    y = rng.standard_normal(11 * len(x))
+    assert _rel(ff.FarFieldMobility(x, box, tol=1e-4).matvec(y), M @ y) < 1e-4

@@ -1,12 +1,12 @@
 """Gaussian spreading and interpolation on the tilted (Lees–Edwards) grid.
 
 Grid node n = (n1, n2, n3) sits at y = H (n1/N1, n2/N2, n3/N3), H the lattice
-basis.  A particle at fractional position s uses P consecutive nodes in each index
-direction (indices taken modulo N_d): ``start_d + m_d`` for d = 2, 3 with
+basis.  A particle at fractional position s uses P_d consecutive nodes in index
+direction d (indices taken modulo N_d): ``start_d + m_d`` for d = 2, 3 with
 ``u_d = s_d N_d − start_d``, and in direction 1 a row start that depends on m2,
-``start1(m2) = ⌈s1 N1 − (m2 − u2) hs/hx − P/2⌉``, ``u1(m2) = s1 N1 − start1(m2)``,
+``start1(m2) = ⌈s1 N1 − (m2 − u2) hs/hx − P1/2⌉``, ``u1(m2) = s1 N1 − start1(m2)``,
 so that every row is centred on the particle in Cartesian x despite the tilt
-(the stencil is then a box of half-width ≥ P h/2 in Euclidean space and no
+(the stencil is then a box of half-widths P_d h_d/2 in Euclidean space and no
 tilt factor λ is needed).  The Cartesian offset from the particle to a node is
 ``d = ((m1 − u1(m2)) hx + (m2 − u2) hs, (m2 − u2) hy, (m3 − u3) hz)``, hx = Lx/N1,
 hs = (tilt Ly)/N2, hy = Ly/N2, hz = Lz/N3, so the Gaussian
@@ -27,29 +27,34 @@ from numba import njit
 
 
 @njit(cache=True)
-def gaussian_factors(s, dims, P, hx, hs, hy, hz, sigma, start, u, start1, u1, gx, gy, gz):
-    """Per-particle stencil starts, offsets and factorised Gaussian weights."""
+def gaussian_factors(s, dims, Ps, hx, hs, hy, hz, sigma, start, u, start1, u1, gx, gy, gz):
+    """Per-particle stencil starts, offsets and factorised Gaussian weights.
+
+    ``Ps`` = (P1, P2, P3) nodes per index direction; gx (n, P1, P2), gy (n, P2),
+    gz (n, P3), start1 and u1 (n, P2).
+    """
     n = s.shape[0]
+    P1, P2, P3 = Ps[0], Ps[1], Ps[2]
     c = 1.0 / (2.0 * sigma * sigma)
     norm = (2.0 * math.pi * sigma * sigma) ** -1.5
     for p in range(n):
         for d in range(3):
             t = s[p, d] * dims[d]
-            st = math.ceil(t - 0.5 * P)
+            st = math.ceil(t - 0.5 * Ps[d])
             start[p, d] = st
             u[p, d] = t - st
         t1 = s[p, 0] * dims[0]
-        for m2 in range(P):
+        for m2 in range(P2):
             e2 = m2 - u[p, 1]
             dy = e2 * hy
             gy[p, m2] = norm * math.exp(-c * dy * dy)
-            st = math.ceil(t1 - e2 * hs / hx - 0.5 * P)
+            st = math.ceil(t1 - e2 * hs / hx - 0.5 * P1)
             start1[p, m2] = st
             u1[p, m2] = t1 - st
-            for m1 in range(P):
+            for m1 in range(P1):
                 dx = (m1 - u1[p, m2]) * hx + e2 * hs
                 gx[p, m1, m2] = math.exp(-c * dx * dx)
-        for m3 in range(P):
+        for m3 in range(P3):
             dz = (m3 - u[p, 2]) * hz
             gz[p, m3] = math.exp(-c * dz * dz)
 
@@ -58,19 +63,19 @@ def gaussian_factors(s, dims, P, hx, hs, hy, hz, sigma, start, u, start1, u1, gx
 def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
     """grid[..., 0:3] += Σ_p g F_p, grid[..., 3:6] += Σ_p κ g d_a D_p,ab (zeroed by caller)."""
     n = F.shape[0]
-    P = gy.shape[1]
+    P1, P2, P3 = gx.shape[1], gy.shape[1], gz.shape[1]
     N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
-    idx3 = np.empty(P, dtype=np.int64)
+    idx3 = np.empty(P3, dtype=np.int64)
     for p in range(n):
         k3 = start[p, 2] % N3
-        for m3 in range(P):
+        for m3 in range(P3):
             idx3[m3] = (k3 + m3) % N3
         f0, f1, f2 = F[p, 0], F[p, 1], F[p, 2]
-        for m2 in range(P):
+        for m2 in range(P2):
             i2 = (start[p, 1] + m2) % N2
             e2 = m2 - u[p, 1]
             dy = e2 * hy
-            for m1 in range(P):
+            for m1 in range(P1):
                 i1 = (start1[p, m2] + m1) % N1
                 dx = (m1 - u1[p, m2]) * hx + e2 * hs
                 w12 = gx[p, m1, m2] * gy[p, m2]
@@ -78,7 +83,7 @@ def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
                 a0 = kappa * (dx * D[p, 0, 0] + dy * D[p, 1, 0])
                 a1 = kappa * (dx * D[p, 0, 1] + dy * D[p, 1, 1])
                 a2 = kappa * (dx * D[p, 0, 2] + dy * D[p, 1, 2])
-                for m3 in range(P):
+                for m3 in range(P3):
                     i3 = idx3[m3]
                     w = w12 * gz[p, m3]
                     dz = kappa * (m3 - u[p, 2]) * hz
@@ -94,22 +99,22 @@ def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
 def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
     """U_p = dV Σ g grid[..., 0:3]; G_p,ab = dV Σ κ d_a g grid[..., 3+b] (overwrites U, G)."""
     n = U.shape[0]
-    P = gy.shape[1]
+    P1, P2, P3 = gx.shape[1], gy.shape[1], gz.shape[1]
     N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
-    idx3 = np.empty(P, dtype=np.int64)
+    idx3 = np.empty(P3, dtype=np.int64)
     for p in range(n):
         k3 = start[p, 2] % N3
-        for m3 in range(P):
+        for m3 in range(P3):
             idx3[m3] = (k3 + m3) % N3
         c0 = 0.0
         c1 = 0.0
         c2 = 0.0
         g = np.zeros((3, 3))
-        for m2 in range(P):
+        for m2 in range(P2):
             i2 = (start[p, 1] + m2) % N2
             e2 = m2 - u[p, 1]
             dy = e2 * hy
-            for m1 in range(P):
+            for m1 in range(P1):
                 i1 = (start1[p, m2] + m1) % N1
                 dx = (m1 - u1[p, m2]) * hx + e2 * hs
                 w12 = gx[p, m1, m2] * gy[p, m2]
@@ -122,7 +127,7 @@ def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, d
                 v0 = 0.0
                 v1 = 0.0
                 v2 = 0.0
-                for m3 in range(P):
+                for m3 in range(P3):
                     i3 = idx3[m3]
                     w = gz[p, m3]
                     dz = (m3 - u[p, 2]) * hz

@@ -22,10 +22,18 @@ from .. import tensors
 from ..kernels import ewald_real as er
 from ..kernels import spreading as sp
 
-#: Largest |tilt| the grid and stencil are built for (Lees–Edwards wraps to ±1/2).
+#: Largest |tilt| the grid and stencil are built for (Lees–Edwards wraps to ±1/2,
+#: or to ±Lx/(2 Ly) in a box with Lx > Ly; see ``tilt_max``).
 TILT_MAX = 0.5
+
+
+def tilt_max(box) -> float:
+    """Largest |tilt| of the wrapped Lees–Edwards box (``Box._wrap_tilt``)."""
+    return max(TILT_MAX, 0.5 * float(box.L[0]) / float(box.L[1]))
+
+
 #: Safety margins on the Gaussian support (measured against direct Ewald).
-M_MARGIN = 100.0
+M_MARGIN = 30.0
 P_EXTRA = 0
 S_MARGIN = 3.0
 
@@ -111,6 +119,7 @@ class PSEParameters:
     m: float
     eta: float
     sigma: float
+    Ps: tuple = None  # nodes per index direction (P is their maximum)
 
     @classmethod
     def from_tolerance(cls, box, tol: float, xi: float) -> PSEParameters:
@@ -120,15 +129,16 @@ class PSEParameters:
         # the Brillouin zone of the tilted grid holds the ball |k| ≤ k_max when
         # N_d ≥ k_max |a_d| / π; |a2| = Ly √(1 + tilt²) at the largest tilt
         a = np.array(
-            [box.L[0], box.L[1] * math.sqrt(1.0 + TILT_MAX**2), box.L[2]], dtype=np.float64
+            [box.L[0], box.L[1] * math.sqrt(1.0 + tilt_max(box) ** 2), box.L[2]], dtype=np.float64
         )
         grid = tuple(fft_size(math.ceil(k_max * a[d] / math.pi + 1.0)) for d in range(3))
         # Gaussian width and support.  The stencil rows follow the tilt
         # (kernels/spreading.py), so the tilt factor λ of physics.md §5 is 1.
-        # Truncation: erfc(m/√2) ≤ ε/c, c = 100 (ln ε / ln 10⁻³)⁶ below 10⁻³.
+        # Truncation: erfc(m/√2) ≤ ε/c, c = 30 (ln ε / ln 10⁻³)⁶ below 10⁻³.
         # Grid quadrature of the Gaussians:
         # its error, measured against direct Ewald, is ≈ 5 exp(−16 (σ/h)²), so
-        # σ/h ≥ √((−ln ε + 3)/16).  Then P = ⌈2 m σ/h⌉, w = P h/2, η = (2w/m)² ξ².
+        # σ/h ≥ √((−ln ε + 3)/16) with h the coarsest spacing.  Then P = ⌈2 m σ/h⌉,
+        # η = 4 σ² ξ² = (2w/m)² ξ² (w = P h/2), and P_d = ⌈2 m σ/h_d⌉ per direction.
         margin = M_MARGIN * max(1.0, lt / math.log(1e3)) ** 6
         m_min = math.sqrt(2.0) * _erfcinv(tol / margin)
         s_h = math.sqrt((lt + S_MARGIN) / 16.0)
@@ -136,16 +146,18 @@ class PSEParameters:
         # share the slack of rounding P up between width and truncation
         s_h *= math.sqrt(P / (2.0 * m_min * s_h))
         while True:
-            h = max(box.L[d] / grid[d] for d in range(3))
-            sigma = s_h * h
+            hs = [box.L[d] / grid[d] for d in range(3)]
+            sigma = s_h * max(hs)  # the coarsest direction sets σ
             eta = 4.0 * sigma * sigma * xi * xi
             if eta < 0.9:
                 break
             grid = tuple(fft_size(g + 1) for g in grid)
         m = P / (2.0 * s_h)
-        if P > min(grid):
-            raise ValueError("PSE parameters: the Gaussian support exceeds the grid")
-        return cls(tol, xi, r_cut, k_max, grid, P, m, eta, sigma)
+        # finer directions need more nodes for the same half-width m σ
+        Ps = tuple(int(math.ceil(2.0 * m * sigma / hs[d] - 1e-9)) for d in range(3))
+        # (a support wider than the grid wraps onto itself, which is still the
+        # periodic sum of the Gaussian's images)
+        return cls(tol, xi, r_cut, k_max, grid, max(Ps), m, eta, sigma, Ps)
 
 
 def choose_xi(box, n: int, tol: float) -> float:
@@ -171,7 +183,8 @@ def choose_xi(box, n: int, tol: float) -> float:
     xi = float(xis[np.argmin(real + grid)])
     # smallest width over all tilts |δ| ≤ 1/2, so that ξ (and the grid) do not
     # change as the Lees–Edwards tilt advances
-    wmin = min(box.L[0] / math.sqrt(1.0 + TILT_MAX**2 * (box.L[1] / box.L[0]) ** 2), *box.L[1:])
+    tm = tilt_max(box)
+    wmin = min(box.L[0] / math.sqrt(1.0 + tm**2 * (box.L[1] / box.L[0]) ** 2), *box.L[1:])
     xi_min = 2.0 * (math.sqrt(lt) + 0.5) / float(wmin)
     return round(max(xi, xi_min), 3)
 
@@ -239,8 +252,8 @@ class FarFieldMobility:
 
     def __init__(self, positions, box, tol=1e-3, xi=None, threads=1):
         x = np.ascontiguousarray(np.atleast_2d(np.asarray(positions, dtype=np.float64)))
-        if abs(box.tilt) > TILT_MAX + 1e-12:
-            raise ValueError(f"FarFieldMobility: |tilt| ≤ {TILT_MAX} required, got {box.tilt}")
+        if abs(box.tilt) > tilt_max(box) + 1e-12:
+            raise ValueError(f"FarFieldMobility: |tilt| ≤ {tilt_max(box)} required, got {box.tilt}")
         if not 0 < tol < 1:
             raise ValueError(f"FarFieldMobility: tol must be in (0, 1), got {tol}")
         self.box = box
@@ -261,7 +274,8 @@ class FarFieldMobility:
         self._dV = box.volume / (N1 * N2 * N3)
         self._kappa = 1.0 / p.sigma**2
         s = box.fractional(x)
-        n, P = self.n, p.P
+        n = self.n
+        P1, P2, P3 = p.Ps
         # visit particles in grid order (memory locality of spreading)
         cell = np.floor(s * np.array(p.grid)).astype(np.int64)
         self._perm = np.lexsort((cell[:, 2], cell[:, 1], cell[:, 0]))
@@ -280,13 +294,13 @@ class FarFieldMobility:
         er.pair_functions(self._pr, self.table.tab, self.table.h, self._fn)
         self._start = np.empty((n, 3), dtype=np.int64)
         self._u = np.empty((n, 3))
-        self._start1 = np.empty((n, P), dtype=np.int64)
-        self._u1 = np.empty((n, P))
-        self._gx = np.empty((n, P, P))
-        self._gy = np.empty((n, P))
-        self._gz = np.empty((n, P))
+        self._start1 = np.empty((n, P2), dtype=np.int64)
+        self._u1 = np.empty((n, P2))
+        self._gx = np.empty((n, P1, P2))
+        self._gy = np.empty((n, P2))
+        self._gz = np.empty((n, P3))
         sp.gaussian_factors(
-            s, np.array(p.grid, dtype=np.int64), P, *self._h, p.sigma,
+            s, np.array(p.grid, dtype=np.int64), np.array(p.Ps, dtype=np.int64), *self._h, p.sigma,
             self._start, self._u, self._start1, self._u1, self._gx, self._gy, self._gz,
         )  # fmt: skip
         self._stencil = (self._start, self._u, self._start1, self._u1, self._gx, self._gy, self._gz)
@@ -355,7 +369,7 @@ class FarFieldMobility:
         return out
 
 
-def mobility(positions, box, F, L, S, *, tol=1e-3, xi=None):
+def mobility(positions, box, F, L, S, *, tol=1e-3, xi=None, threads=1):
     """Far-field FTS mobility: (U, Ω, E) = M∞ (F, L, S) by PSE.
 
     positions (N, 3), forces F and torques L (N, 3) exerted on the fluid,
@@ -363,5 +377,5 @@ def mobility(positions, box, F, L, S, *, tol=1e-3, xi=None):
     E (N, 3, 3) = minus the Faxén-averaged disturbance rate of strain
     (units a = 1, 6πηa = 1; ``physics.md`` §5).
     """
-    op = FarFieldMobility(positions, box, tol=tol, xi=xi)
+    op = FarFieldMobility(positions, box, tol=tol, xi=xi, threads=threads)
     return op.apply(F, L, S)
