@@ -1,5 +1,7 @@
 # SLURM cluster profile (needs `pip install -r requirements-slurm.txt`):
-#   snakemake --profile profiles/slurm --configfile config/paper.yaml
+#   snakemake --workflow-profile profiles/slurm --configfile config/paper.yaml
+# (--workflow-profile, so that it replaces the local profiles/default, which
+# Snakemake would otherwise load on top of a --profile and cap jobs at 2 cores)
 # Run it from a login node inside tmux/screen; set your account and partition.
 executor: slurm
 jobs: 200

@@ -324,8 +324,9 @@ def _closest(values, target):
 def figure_inputs(cfg: WorkflowConfig, fig: str) -> dict[str, list[str]]:
     """Run names a figure reads, per table kind.
 
-    Keys: ``scalars`` (per-run scalar tables), ``series`` (per-run time
-    series), ``runs`` (trajectories), and each curve kind of :data:`CURVES`.
+    Keys: ``scalars`` (per-run scalar tables), ``samples`` and ``frames``
+    (per-run time series), ``runs`` (trajectories), and each curve kind of
+    :data:`CURVES`.
     Selections follow the paper's captions (e.g. fig:map-ori at φ = 20 %),
     using the configured value closest to the paper's.
     """
@@ -359,7 +360,9 @@ def figure_inputs(cfg: WorkflowConfig, fig: str) -> dict[str, list[str]]:
         big = max(b2) if b2 else 0.0
         phis = sorted({r.phi for r in rest if abs(r.case.B2) == big})
         ends = {phis[0], phis[-1]} if phis else set()
-        out["series"] = names(r for r in rest if abs(r.case.B2) == big and r.phi in ends)
+        series = names(r for r in rest if abs(r.case.B2) == big and r.phi in ends)
+        out["samples"] = series
+        out["frames"] = series
     elif fig in ("fig_map_ori",):
         out["orientation"] = names(at_phi(shakers, 0.2))
     elif fig == "fig_gr":

@@ -37,7 +37,7 @@ wildcard_constraints:
     scene="[a-z][a-z_]*",
     point="N[0-9]+_[A-Za-z0-9_.]+",
     fig="fig_[A-Za-z0-9_]+",
-    curve="|".join(CURVES),
+    table="|".join(("samples", "frames") + CURVES),
 
 
 def scene_of(name):

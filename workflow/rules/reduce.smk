@@ -8,7 +8,8 @@ rule reduce_run:
         "results/runs/{scene}/{point}.nc",
     output:
         scalars="results/tables/runs/{scene}/{point}/scalars.csv",
-        series="results/tables/runs/{scene}/{point}/series.csv",
+        samples="results/tables/runs/{scene}/{point}/samples.csv",
+        frames="results/tables/runs/{scene}/{point}/frames.csv",
     log:
         "results/logs/reduce/{scene}/{point}.log",
     params:
@@ -58,29 +59,14 @@ rule merge_scalars:
         merge_scalars(list(input), output[0], log=log[0])
 
 
-rule merge_series:
-    """Time series of the runs a figure shows."""
+rule merge_long:
+    """One long table (time series or curve, e.g. g(r)) of every run a figure shows."""
     input:
-        lambda wc: fig_tables(wc.fig, "series", "results/tables/runs/{run}/series.csv"),
+        lambda wc: fig_tables(wc.fig, wc.table, f"results/tables/runs/{{run}}/{wc.table}.csv"),
     output:
-        "results/tables/{fig}/series.csv",
+        "results/tables/{fig}/{table}.csv",
     log:
-        "results/logs/merge/{fig}/series.log",
-    localrule: True
-    run:
-        from fsd.analysis.figures.data import merge_long
-
-        merge_long(list(input), output[0], log=log[0])
-
-
-rule merge_curve:
-    """One curve table (e.g. g(r)) of every run a figure shows."""
-    input:
-        lambda wc: fig_tables(wc.fig, wc.curve, f"results/tables/runs/{{run}}/{wc.curve}.csv"),
-    output:
-        "results/tables/{fig}/{curve}.csv",
-    log:
-        "results/logs/merge/{fig}/{curve}.log",
+        "results/logs/merge/{fig}/{table}.log",
     localrule: True
     run:
         from fsd.analysis.figures.data import merge_long

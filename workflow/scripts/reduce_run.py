@@ -4,4 +4,6 @@ from fsd.analysis.figures.data import log_to, reduce_run
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with log_to(sm.log[0]):
-    reduce_run(sm.input[0], sm.output.scalars, sm.output.series, groups=sm.params.groups)
+    reduce_run(
+        sm.input[0], sm.output.scalars, sm.output.samples, sm.output.frames, groups=sm.params.groups
+    )

@@ -16,15 +16,12 @@ import numpy as np
 import pandas as pd
 
 from ...runs.trajectory import open_trajectory
-from ...tensors import from_pairs
 from .. import tables as T
-from ..rheology import phi_iso, squirmer_strain
 
 __all__ = [
     "log_to",
     "reduce_run",
     "reduce_run_curves",
-    "run_series",
     "merge_scalars",
     "merge_long",
     "load_scalars",
@@ -32,8 +29,6 @@ __all__ = [
     "ell_p",
     "closest",
 ]
-
-ETA = 1.0 / (6.0 * math.pi)  # a = 1, 6 pi eta a = 1 (physics.md §1)
 
 
 @contextlib.contextmanager
@@ -47,55 +42,14 @@ def log_to(path):
         yield
 
 
-def run_series(ds, max_points: int = 2000) -> pd.DataFrame:
-    """Long time-series table of one run: Φ_int/Φ_iso per sample and its parts per frame.
-
-    ``Phi_int_over_iso`` comes from the per-sample series Φ_int; for shakers
-    the hydrodynamic and interparticle parts (1/V)Σ_i S_i : E_s,i/Φ_iso
-    (paper fig:phi-edi0 inset) come from the per-frame stresslets.  Samples
-    are thinned to at most ``max_points`` evenly spaced rows.
-    """
-    params = T.run_parameters(ds)
-    B2 = params["B2"]
-    iso = phi_iso(params["phi"], B2)
-    scale = 1.0 / iso if iso > 0 else 1.0
-    t = np.asarray(ds["sample_time"].values, dtype=np.float64)
-    step = max(1, int(math.ceil(t.size / max_points)))
-    rows = [
-        pd.DataFrame(
-            {
-                "time": t[::step],
-                "quantity": "Phi_int_over_iso" if iso > 0 else "Phi_int",
-                "value": np.asarray(ds["Phi_int"].values, dtype=np.float64)[::step] * scale,
-            }
-        )
-    ]
-    if iso > 0:
-        L = np.asarray(ds.attrs["box_L"], dtype=np.float64) * np.ones(3)
-        V = float(np.prod(L))
-        tf = np.asarray(ds["time"].values, dtype=np.float64)
-        fstep = max(1, int(math.ceil(tf.size / max_points)))
-        frames = np.arange(0, tf.size, fstep)
-        hyd, inter = np.empty(frames.size), np.empty(frames.size)
-        for k, f in enumerate(frames):
-            es = squirmer_strain(ds["orientation"].isel(frame=int(f)).values, B2)
-            sh = from_pairs(ds["stresslet_hydro"].isel(frame=int(f)).values)
-            si = from_pairs(ds["stresslet_inter"].isel(frame=int(f)).values)
-            hyd[k] = np.einsum("pij,pij->", sh, es) / V * scale
-            inter[k] = np.einsum("pij,pij->", si, es) / V * scale
-        for name, v in (("Phi_hydro_over_iso", hyd), ("Phi_inter_over_iso", inter)):
-            rows.append(pd.DataFrame({"time": tf[frames], "quantity": name, "value": v}))
-    df = pd.concat(rows, ignore_index=True)
-    for k, v in params.items():
-        df[k] = v
-    return df
-
-
-def reduce_run(trajectory, scalars_out, series_out, *, groups: int = 8) -> None:
-    """Scalar table (:func:`fsd.analysis.reduce_scalars`) and time series of one run."""
+def reduce_run(trajectory, scalars_out, samples_out, frames_out, *, groups: int = 8) -> None:
+    """Scalar table (:func:`fsd.analysis.reduce_scalars`) and the two time-series tables
+    (:func:`fsd.analysis.tables.reduce_series`: per sample, per frame) of one run."""
     with open_trajectory(trajectory) as ds:
         T.write_table(T.reduce_scalars(ds, groups=groups), scalars_out)
-        T.write_table(run_series(ds), series_out)
+        series = T.reduce_series(ds)
+        T.write_table(series["samples"], samples_out)
+        T.write_table(series["frames"], frames_out)
 
 
 def reduce_run_curves(trajectory, outputs: dict, *, stride: int = 1) -> None:

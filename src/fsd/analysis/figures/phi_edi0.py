@@ -9,21 +9,26 @@ from . import _groups as G
 from . import _style as S
 
 
-def fig_phi_edi0(scalars, series, pdf=None, png=None):
+def _read(t):
+    return t if isinstance(t, pd.DataFrame) else pd.read_csv(t)
+
+
+def fig_phi_edi0(scalars, samples, frames, pdf=None, png=None):
     """(a) Φ_int/Φ_iso in time, every initial condition, at the smallest and largest φ;
     (b) steady Φ_0/Φ_iso against φ (mean over initial conditions ± its standard error),
     inset: Φ_0/Φ_iso in time with its hydrodynamic and interparticle parts at the largest φ."""
     df = G.table(scalars)
-    ser = series if isinstance(series, pd.DataFrame) else pd.read_csv(series)
+    tot, fr = _read(samples), _read(frames)
     fig, (a, b) = S.figure()
-    tot = ser[ser["quantity"] == "Phi_int_over_iso"]
+    if "Phi_int_over_iso" not in tot:
+        tot = tot.iloc[0:0].assign(Phi_int_over_iso=[])
     phis = sorted(tot["phi"].unique()) if len(tot) else []
     cs = dict(zip(phis, S.colors(len(phis))))
     for (phi, b2, seed), g in tot.groupby(["phi", "B2", "seed"]):
         ls = "-" if b2 > 0 else "--"
         first = seed == tot[(tot["phi"] == phi) & (tot["B2"] == b2)]["seed"].min()
         label = rf"$\phi={phi:g}$, {'pullers' if b2 > 0 else 'pushers'}" if first else None
-        a.plot(g["time"], g["value"], ls, color=cs[phi], lw=0.6, alpha=0.8, label=label)
+        a.plot(g["time"], g["Phi_int_over_iso"], ls, color=cs[phi], lw=0.6, alpha=0.8, label=label)
     a.axhline(1.0, color="0.5", lw=0.5, ls=":")
     a.set_xlabel(r"$t$")
     a.set_ylabel(r"$\Phi_\mathrm{int}/\Phi_\mathrm{iso}$")
@@ -41,17 +46,16 @@ def fig_phi_edi0(scalars, series, pdf=None, png=None):
     b.legend(loc="upper left")
     if phis:
         ins = b.inset_axes([0.55, 0.12, 0.42, 0.38])
-        top = ser[ser["phi"] == phis[-1]]
+        top, topf = tot[tot["phi"] == phis[-1]], fr[fr["phi"] == phis[-1]]
         seed = top["seed"].min()
-        top = top[top["seed"] == seed]
-        for (b2, q), g in top.groupby(["B2", "quantity"]):
-            style = {
-                "Phi_int_over_iso": "total",
-                "Phi_hydro_over_iso": "hydro.",
-                "Phi_inter_over_iso": "interp.",
-            }[q]
-            color = {"total": "k", "hydro.": "C0", "interp.": "C3"}[style]
-            ins.plot(g["time"], g["value"], "-" if b2 > 0 else "--", color=color, lw=0.5)
+        top, topf = top[top["seed"] == seed], topf[topf["seed"] == seed]
+        for b2, g in top.groupby("B2"):
+            ls = "-" if b2 > 0 else "--"
+            ins.plot(g["time"], g["Phi_int_over_iso"], ls, color="k", lw=0.5)
+            h = topf[topf["B2"] == b2]
+            for q, color in (("Phi_hydro_over_iso", "C0"), ("Phi_inter_over_iso", "C3")):
+                if q in h:
+                    ins.plot(h["time"], h[q], ls, color=color, lw=0.5)
         ins.set_title(rf"$\phi={phis[-1]:g}$: total (k), hydro. (blue), interp. (red)", fontsize=5)
         ins.tick_params(labelsize=5)
     S.panel_labels((a, b))

@@ -55,7 +55,8 @@ def fig_visc(scalars, pdf=None, png=None):
                 rows = []
                 for (_phi, _b2), g in fam.groupby(["phi", "B2"]):
                     xt = closest(g["_x"], target)
-                    if xt is not None:
+                    # only runs within half a decade of the target count as "Pe ≈ target"
+                    if xt is not None and abs(np.log10(xt / target)) <= 0.5:
                         rows.append(g[g["_x"] == xt].iloc[0])
                 if not rows:
                     continue
@@ -102,6 +103,7 @@ def fig_visc(scalars, pdf=None, png=None):
     b.set_xlabel(r"$\phi$")
     b.set_ylabel(r"$\eta_r$")
     b.set_xlim(0, 0.5)
+    b.set_ylim(0.8, 6.0)
     b.legend(loc="upper left", fontsize=5)
     if label:
         a.legend(loc="best", ncol=2, fontsize=5)

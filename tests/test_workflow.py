@@ -1,0 +1,293 @@
+"""The Snakemake workflow: dry runs, config validation, rerun granularity, CI end to end.
+
+Every test runs Snakemake in a temporary copy of the workflow (Snakefile,
+workflow/, config/, profiles/), never in the repository's ``results/``.
+Expected job counts are computed here from the YAML files directly (the
+product rule of the scene definition), not from the workflow's own expansion.
+
+The end-to-end CI run (``snakemake -j2 --configfile config/ci.yaml``, several
+minutes on a loaded 2-core machine) runs only with ``FSD_WORKFLOW_E2E=1``.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from fsd.workflow_config import (
+    FIGURES,
+    WorkflowConfigError,
+    expand_runs,
+    load_workflow_config,
+    number,
+)
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIGS = ("ci", "config", "paper")
+
+
+def _copy(tmp_path: Path) -> Path:
+    dst = tmp_path / "wf"
+    dst.mkdir()
+    shutil.copy(REPO / "Snakefile", dst / "Snakefile")
+    for d in ("workflow", "config", "profiles"):
+        shutil.copytree(REPO / d, dst / d, ignore=shutil.ignore_patterns("__pycache__"))
+    return dst
+
+
+def _snakemake(cwd: Path, *args, timeout=300) -> subprocess.CompletedProcess:
+    env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    return subprocess.run(
+        [sys.executable, "-m", "snakemake", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=env,
+    )
+
+
+def _job_stats(text: str) -> dict[str, int]:
+    """The 'Job stats' table of a Snakemake dry run as {rule: count}."""
+    i = text.index("Job stats:")
+    counts = {}
+    for line in text[i:].splitlines()[3:]:
+        m = re.match(r"^(\S+)\s+(\d+)$", line.strip())
+        if not m:
+            break
+        counts[m.group(1)] = int(m.group(2))
+    return counts
+
+
+def _expected_runs(cfg: dict) -> int:
+    """Runs of a configuration: per scene |N|·|phi|·|cases|·Σ_γ̇ |seeds(γ̇)|."""
+    total = 0
+    for scene in cfg["scenes"].values():
+        seeds = scene.get("seeds", [1])
+        rest = scene.get("rest_seeds") or seeds
+        per_case = sum(len(rest) if g == 0 else len(seeds) for g in scene["shear_rate"])
+        total += len(scene["N"]) * len(scene["phi"]) * len(scene["cases"]) * per_case
+    return total
+
+
+@pytest.fixture(scope="module")
+def wf(tmp_path_factory):
+    return _copy(tmp_path_factory.mktemp("workflow"))
+
+
+# -- dry runs ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_dry_run_builds_expected_jobs(wf, name):
+    cfg = yaml.safe_load((REPO / "config" / f"{name}.yaml").read_text())
+    res = _snakemake(wf, "-n", "--configfile", f"config/{name}.yaml")
+    assert res.returncode == 0, res.stderr[-2000:]
+    stats = _job_stats(res.stdout + res.stderr)
+    assert stats.pop("total") == sum(stats.values())
+    n = _expected_runs(cfg)
+    assert n > 0
+    assert stats["simulate"] == n
+    assert stats["run_config"] == n
+    assert stats["reduce_run"] == n
+    figs = cfg.get("figures", list(FIGURES))
+    for fig in figs:
+        assert stats[fig] == 1, fig
+    assert set(stats) - set(figs) <= {
+        "simulate",
+        "run_config",
+        "reduce_run",
+        "reduce_curves",
+        "merge_scalars",
+        "merge_long",
+        "all",
+    }
+    assert stats["all"] == 1
+    assert not (wf / "results").exists(), "a dry run must not write results"
+
+
+def test_default_config_is_used_without_configfile(wf):
+    res = _snakemake(wf, "-n")
+    assert res.returncode == 0, res.stderr[-2000:]
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    assert _job_stats(res.stdout + res.stderr)["simulate"] == _expected_runs(cfg)
+
+
+def test_one_figure_target(wf):
+    """`snakemake fig_eta_N` builds only what that figure needs (the size scene)."""
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    res = _snakemake(wf, "-n", "fig_eta_N", "--configfile", "config/ci.yaml")
+    assert res.returncode == 0, res.stderr[-2000:]
+    stats = _job_stats(res.stdout + res.stderr)
+    size = {"scenes": {"size": cfg["scenes"]["size"]}}
+    assert stats["simulate"] == _expected_runs(size)
+    assert stats["fig_eta_N"] == 1
+    assert "fig_visc" not in stats and "reduce_curves" not in stats
+
+
+def test_paper_dry_run_with_slurm_profile_resources(wf, tmp_path):
+    """The paper config with the SLURM profile's resources.
+
+    With the executor plugin installed the profile is used as it is; without
+    it, the same profile minus its `executor:` line (resources, threads and
+    retries kept) is used, so the resources are still checked.  The plugin is
+    not installed here, so the executor itself is not exercised.
+    """
+    prof = yaml.safe_load((REPO / "profiles" / "slurm" / "config.yaml").read_text())
+    assert prof["executor"] == "slurm"
+    if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
+        prof.pop("executor")
+    pdir = tmp_path / "slurm"
+    pdir.mkdir()
+    (pdir / "config.yaml").write_text(yaml.safe_dump(prof))
+    # --workflow-profile replaces profiles/default (the local one); a local dry run caps
+    # threads at --cores, which the cluster executor does not, hence --cores 64
+    res = _snakemake(
+        wf,
+        "-n",
+        "--workflow-profile",
+        str(pdir),
+        "--cores",
+        "64",
+        "--configfile",
+        "config/paper.yaml",
+    )
+    assert res.returncode == 0, res.stderr[-2000:]
+    text = res.stdout + res.stderr
+    paper = yaml.safe_load((REPO / "config" / "paper.yaml").read_text())
+    assert _job_stats(text)["simulate"] == _expected_runs(paper)
+    # the largest fig:eta-N simulation gets the size scene's resources and threads
+    size = paper["scenes"]["size"]
+    blocks = [b for b in text.split("\n\n") if "rule simulate:" in b and "size/N8192_" in b]
+    assert len(blocks) == len(size["cases"])
+    block = blocks[0]
+    assert f"mem_mb={size['resources']['mem_mb']}" in block
+    assert f"runtime={size['resources']['runtime']}" in block
+    assert f"NUMBA_NUM_THREADS={size['threads']} " in block
+    assert f"--threads {size['threads']} " in block
+    assert "slurm_account=YOUR_ACCOUNT" in text
+
+
+def test_lint_is_clean(wf):
+    res = _snakemake(wf, "--lint", "--configfile", "config/ci.yaml")
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert "Congratulations" in res.stdout + res.stderr
+
+
+# -- validation -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "path, value, named",
+    [
+        (("scenes", "shakers", "dt"), -1.0, "scenes.shakers.dt"),
+        (("scenes", "shakers", "t_ned"), 5.0, "scenes.shakers.t_ned"),
+        (("scenes", "abps", "phi"), [0.1, 0.7], "scenes.abps.phi"),  # RunConfig: phi ≤ 0.55
+        (("scenes", "shakers", "model"), "stokes", "scenes.shakers.model"),
+    ],
+)
+def test_bad_config_value_stops_before_any_job(wf, tmp_path, path, value, named):
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    node = cfg
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    res = _snakemake(wf, "-j1", "--configfile", str(bad))
+    assert res.returncode != 0
+    assert named in res.stdout + res.stderr
+    assert not (wf / "results").exists(), "no job may run with an invalid configuration"
+
+
+def test_figure_without_its_scene_is_an_error():
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    del cfg["scenes"]["size"]
+    with pytest.raises(WorkflowConfigError, match="fig_eta_N needs scene 'size'"):
+        load_workflow_config(cfg)
+
+
+# -- clean names ------------------------------------------------------------------
+
+
+def test_numbers_in_paths_are_clean():
+    assert number(0.1 + 0.2) == "0.3"
+    assert number(-0.2) == "m0.2"
+    assert number(1e-3) == "0.001"
+    assert number(3.0) == "3"
+    assert number(None) == "inf"
+    assert number(-0.0) == "0"
+    cfg = load_workflow_config(yaml.safe_load((REPO / "config" / "paper.yaml").read_text()))
+    for name in expand_runs(cfg):
+        assert re.fullmatch(
+            r"[a-z_]+/N\d+_phi[0-9.]+_B1m?[0-9.]+_B2m?[0-9.]+_tr[0-9.inf]+_gd[0-9.]+_s\d+", name
+        ), name
+
+
+def test_values_equal_after_formatting_are_rejected():
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    cfg["scenes"]["shakers"]["phi"] = [0.1, 0.1000000001]
+    with pytest.raises(WorkflowConfigError, match="repeated values"):
+        load_workflow_config(cfg)
+
+
+# -- rerun granularity ------------------------------------------------------------
+
+
+def test_changing_one_plot_script_reruns_only_that_figure(tmp_path):
+    """Mark every output of the CI DAG up to date, then edit one figure's script."""
+    wf = _copy(tmp_path)
+    res = _snakemake(wf, "--summary", "--configfile", "config/ci.yaml")
+    assert res.returncode == 0, res.stderr[-2000:]
+    outputs = [line.split("\t")[0] for line in res.stdout.splitlines()[1:] if "\t" in line]
+    assert any(o.endswith("fig_visc.pdf") for o in outputs)
+    for o in outputs:
+        p = wf / o
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text("placeholder\n")
+    res = _snakemake(wf, "-j1", "--touch", "--configfile", "config/ci.yaml")
+    assert res.returncode == 0, res.stderr[-2000:]
+    res = _snakemake(wf, "-n", "--configfile", "config/ci.yaml")
+    assert "Nothing to be done" in res.stdout + res.stderr
+    with open(wf / "workflow" / "scripts" / "fig_visc.py", "a") as fh:
+        fh.write("# an edit\n")
+    res = _snakemake(
+        wf, "-n", "--rerun-triggers", "code", "mtime", "--configfile", "config/ci.yaml"
+    )
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert _job_stats(res.stdout + res.stderr) == {"fig_visc": 1, "all": 1, "total": 2}
+    # a changed per-run table reruns its merge and the figure reading it, nothing upstream
+    # (Snakemake compares checksums of small inputs, so the content must change)
+    table = next(o for o in outputs if o.endswith("/scalars.csv") and "/size/" in o)
+    with open(wf / table, "a") as fh:
+        fh.write("changed\n")
+    res = _snakemake(wf, "-n", "--rerun-triggers", "mtime", "--configfile", "config/ci.yaml")
+    stats = _job_stats(res.stdout + res.stderr)
+    assert stats.get("merge_scalars") == 1 and stats.get("fig_eta_N") == 1
+    assert "simulate" not in stats and "reduce_run" not in stats
+
+
+# -- end to end -----------------------------------------------------------------
+
+
+@pytest.mark.skipif(
+    os.environ.get("FSD_WORKFLOW_E2E") != "1",
+    reason="runs the whole CI workflow (minutes); set FSD_WORKFLOW_E2E=1",
+)
+def test_ci_workflow_end_to_end(tmp_path):
+    wf = _copy(tmp_path)
+    res = _snakemake(wf, "-j2", "--configfile", "config/ci.yaml", timeout=1800)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    for fig in cfg.get("figures", list(FIGURES)):
+        for ext in ("pdf", "png"):
+            f = wf / "results" / "figures" / f"{fig}.{ext}"
+            assert f.exists() and f.stat().st_size > 1000, f
