@@ -97,7 +97,7 @@ def one_run(args, phi, B2, gd, model, integrator, dt, tol, workdir):
         seed=args.seed,
     )
     if integrator == "adaptive":
-        cfg["adaptive"] = {"tolerance": tol, "dt_max": args.dt_max}
+        cfg["adaptive"] = {"tolerance": tol[0], "gap_fraction": tol[1], "dt_max": args.dt_max}
     out = Path(workdir) / "run.nc"
     counter = _Counter()
     driver.solve = counter
@@ -166,6 +166,9 @@ def main(argv=None):
     ap.add_argument("--heun-dts", default=None, help="steps of heun (default: --dts)")
     ap.add_argument("--tolerances", default="1e-3,1e-2", help="adaptive.tolerance values")
     ap.add_argument("--dt-max", type=float, default=0.05, help="adaptive.dt_max")
+    ap.add_argument(
+        "--gap-fractions", default="0.25", help="adaptive.gap_fraction values (with each tol)"
+    )
     ap.add_argument("--seed", type=int, default=3)
     ap.add_argument("--out", default="results/bench/stability")
     ap.add_argument(
@@ -189,6 +192,7 @@ def main(argv=None):
     dts = sorted(float(v) for v in args.dts.split(","))
     heun_dts = dts if args.heun_dts is None else [float(v) for v in args.heun_dts.split(",")]
     tols = [float(v) for v in args.tolerances.split(",")]
+    gfs = [float(v) for v in args.gap_fractions.split(",")]
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -201,18 +205,19 @@ def main(argv=None):
                     cells = []
                     for integ in args.integrators.split(","):
                         if integ == "adaptive":
-                            cells += [(integ, dts[0], tol) for tol in tols]
+                            cells += [(integ, dts[0], (tol, g)) for tol in tols for g in gfs]
                         else:
                             steps = heun_dts if integ == "heun" else dts
-                            cells += [(integ, dt, math.nan) for dt in steps]
+                            cells += [(integ, dt, (math.nan, math.nan)) for dt in steps]
                     ref = None
                     # the reference (Euler at the smallest step) first
                     cells.sort(key=lambda c: c[0] != "euler" or c[1] != dts[0])
-                    for integ, dt, tol in cells:
-                        r = one_run(args, phi, B2, gd, model, integ, dt, tol, work)
+                    for integ, dt, (tol, g) in cells:
+                        r = one_run(args, phi, B2, gd, model, integ, dt, (tol, g), work)
                         r = dict(
                             case=case, phi=phi, B2=B2, shear_rate=gd, model=model,
-                            integrator=integ, dt=dt, tolerance=tol, N=args.N, t_end=args.t_end, **r,
+                            integrator=integ, dt=dt, tolerance=tol, gap_fraction=g, N=args.N,
+                            t_end=args.t_end, **r,
                         )  # fmt: skip
                         if ref is None:
                             ref = r
@@ -257,7 +262,8 @@ def _within(r):
 
 
 COLUMNS = [
-    "case", "phi", "B2", "shear_rate", "model", "integrator", "dt", "tolerance", "N", "t_end",
+    "case", "phi", "B2", "shear_rate", "model", "integrator", "dt", "tolerance", "gap_fraction",
+    "N", "t_end",
     "outcome", "t_reached", "min_gap", "retries", "mean_dt", "solves", "solves_per_time",
     "wall_per_time", "speedup_solves",
     "eta_r", "eta_r_se", "d_eta_r", "d_eta_r_err", "d_eta_r_paired",
@@ -354,7 +360,8 @@ def _write(out: Path, rows, args, merged=None):
 
 def _cell(r):
     if r["integrator"] == "adaptive":
-        return f"A tol={r['tolerance']:g}"
+        g = r.get("gap_fraction", 0.25)
+        return f"A tol={r['tolerance']:g}" + ("" if g == 0.25 else f" g={g:g}")
     return f"{r['integrator'][0].upper()} {r['dt']:g}"
 
 

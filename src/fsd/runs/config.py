@@ -86,7 +86,7 @@ class Adaptive(_Strict):
     difference of the Euler and Heun updates, (Δt/2)|U_pred - U_0|, in units
     of a for positions and radians for orientations) must stay below
     ``tolerance``; no close pair may approach by more than ``gap_fraction`` of
-    its surface gap in one step.  A failed step (solver failure, NaN, overlap
+    max(surface gap, 1/kappa) in one step.  A failed step (solver failure, NaN, overlap
     beyond max_overlap, error too large) is retried with a smaller step.
     """
 

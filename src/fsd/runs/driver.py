@@ -34,7 +34,10 @@ Integrators (``integrator:`` in the configuration):
   same for the rotation angle), must not exceed ``adaptive.tolerance``;
   the next step is Δt·clip(0.9 (tol/err)^(1/2), 0.2, 2); (ii) before the
   step, no pair within a gap of 0.25 may approach by more than
-  ``adaptive.gap_fraction`` of its gap (gaps floored at 1e-3).  A step whose
+  ``adaptive.gap_fraction`` of max(gap, κ⁻¹): far from contact a fraction of
+  the gap, near contact (and for overlapping pairs) a fraction of the range
+  κ⁻¹ of the repulsion, so that no pair force grows by more than a factor
+  exp(gap_fraction) in one step.  A step whose
   predictor or end state fails (GMRES failure, NaN, overlap beyond
   ``max_overlap``) or whose error is too large is retried with a smaller step
   (half the step, or the error-based step if smaller), at most
@@ -102,7 +105,6 @@ ETA = 1.0 / (6.0 * math.pi)
 IMPLEMENTED_INTEGRATORS = ("euler", "heun", "adaptive")
 #: pairs closer than this surface gap take part in the approach limit of ``adaptive``
 GAP_RANGE = 0.25
-GAP_FLOOR = 1e-3
 
 log = logging.getLogger(__name__)
 
@@ -354,7 +356,7 @@ class Simulation:
             cfg.shear_rate,
             float(self.L[1]),
             a.gap_fraction,
-            GAP_FLOOR,
+            1.0 / cfg.repulsion.kappa,  # the range of the repulsion
         )
         proposal = state.dt_next if math.isfinite(state.dt_next) else cfg.dt
         h = max(a.dt_min, min(proposal, h_gap, a.dt_max))
