@@ -180,11 +180,15 @@ def main(argv=None):
         for path in args.merge:
             with open(path, newline="") as f:
                 got = [_typed(r) for r in csv.DictReader(f)]
-            for r in got:  # recomputed; the reference of a case is its first row
-                ref = next(q for q in got if (q["model"], q["phi"], q["case"]) == (
-                    r["model"], r["phi"], r["case"]))  # fmt: skip
-                r["within_2se"] = ref["outcome"] == "stable" and _within(r)
-            rows += got
+            # a later file supersedes, per case, the non-reference integrators it holds
+            refs = {_case(r): r for r in reversed(got)}
+            newer = {(*_case(r), r["integrator"]) for r in got if r is not refs[_case(r)]}
+            rows = [r for r in rows if (*_case(r), r["integrator"]) not in newer]
+            have = {_key(r) for r in rows}
+            rows += [r for r in got if _key(r) not in have]
+        for r in rows:  # recomputed; the reference of a case is its first row
+            ref = next(q for q in rows if _case(q) == _case(r))
+            r["within_2se"] = ref["outcome"] == "stable" and _within(r)
         _write(Path(args.out), rows, args, merged=args.merge)
         return 0
 
@@ -286,6 +290,14 @@ def _line(r):
             f"d_{n}={_fmt(r['d_' + n])}±{_fmt(r['d_' + n + '_err'])}" for n in OBSERVABLES
         )
     return s
+
+
+def _case(r):
+    return (r["model"], r["phi"], r["case"], r["N"])
+
+
+def _key(r):
+    return (*_case(r), r["integrator"], r["dt"], str(r["tolerance"]), str(r.get("gap_fraction")))
 
 
 def _typed(r):
