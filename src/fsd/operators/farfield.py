@@ -36,6 +36,8 @@ def tilt_max(box) -> float:
 M_MARGIN = 30.0
 P_EXTRA = 0
 S_MARGIN = 3.0
+#: Edge (in grid nodes) of the tiles that order the particles.
+TILE = 8
 
 
 _TABLES: dict = {}
@@ -164,10 +166,11 @@ def choose_xi(box, n: int, tol: float) -> float:
     """ξ balancing the real-space pair sum against the grid work.
 
     Cost model (per apply, calibrated on this code with ``bench/bench_farfield.py``):
-    real space ∝ N n (4π/3) r_cut³ with r_cut = √(−ln ε)/ξ; grid ∝ N_grid log N_grid
-    with N_grid ∝ V (k_max/π)³.  ξ is then raised, if needed, so that r_cut is at
-    most half the smallest box width: in small boxes the pair sum would otherwise
-    run over many periodic images.
+    real space ∝ N n (4π/3) r_cut³ with r_cut ξ ≈ √(−ln ε) + 1.4 (ξ − 1/4); grid
+    ∝ N_grid log N_grid with N_grid ∝ V (k_max/π)³ (the spreading work does not
+    depend on ξ).  ξ is then raised, if needed, so that ξ · (smallest box width over
+    all tilts) ≥ 2 (√(−ln ε) + 1/2), i.e. r_cut stays near half the box: in small
+    boxes the pair sum would otherwise run over many periodic images.
     """
     lt = -math.log(tol)
     V = box.volume
@@ -276,9 +279,13 @@ class FarFieldMobility:
         s = box.fractional(x)
         n = self.n
         P1, P2, P3 = p.Ps
-        # visit particles in grid order (memory locality of spreading)
+        # visit particles in grid order, tiles of TILE³ nodes first (memory locality
+        # of spreading, interpolation and the pair sum)
         cell = np.floor(s * np.array(p.grid)).astype(np.int64)
-        self._perm = np.lexsort((cell[:, 2], cell[:, 1], cell[:, 0]))
+        tile = cell // TILE
+        self._perm = np.lexsort(
+            (cell[:, 2], cell[:, 1], cell[:, 0], tile[:, 2], tile[:, 1], tile[:, 0])
+        )
         s = np.ascontiguousarray(s[self._perm])
         # pairs in the same order, sorted by their first particle
         inv = np.empty(n, dtype=np.int64)
