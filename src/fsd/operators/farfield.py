@@ -214,7 +214,7 @@ def _plans(shape, threads):
     return _PLANS[key]
 
 
-@functools.lru_cache(maxsize=8)
+@functools.lru_cache(maxsize=4)  # the tilt changes every time step: keep few
 def _multipliers(L, tilt, grid, xi, eta):
     """k̂, sinc, q, H sinc / N_grid, H q / N_grid on the half-spectrum grid."""
     from ..box import Box
