@@ -8,6 +8,7 @@ from . import _groups as G
 from . import _style as S
 
 
+@S.journal
 def fig_Pe_edi(scalars, pdf=None, png=None):
     """(a) Φ/Φ_0 against Pe per (φ, B2), inset Φ_ext/Φ_0 and Φ_int/Φ_0 of pullers at the
     smallest φ; (b) ε_r = Φ/(ηγ̇²) against Pe."""

@@ -35,7 +35,20 @@ RC = {
     "font.family": "serif",
     "savefig.dpi": 200,
     "pdf.fonttype": 42,
+    "axes.formatter.useoffset": False,
 }
+
+
+def journal(fn):
+    """Run a figure function with the journal rcParams (without changing the global ones)."""
+    import functools
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with plt.rc_context(RC):
+            return fn(*args, **kwargs)
+
+    return wrapper
 
 
 def figure(nrows=1, ncols=2, size=WIDE, **kw):

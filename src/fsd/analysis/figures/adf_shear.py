@@ -9,6 +9,7 @@ from . import _style as S
 from .map_ori import _pick
 
 
+@S.journal
 def fig_adf_shear(shear_plane, pdf=None, png=None):
     """ln g(r, θ) in the shear plane (θ from the flow direction x towards y) for pullers (left)
     and pushers (right) at the φ closest to 0.1, up to four shear rates in rows."""

@@ -96,7 +96,9 @@ def load_scalars(path_or_df) -> pd.DataFrame:
 
 def ell_p(B1, tau_r):
     """ℓ_p,0/a = U_s τ_r, U_s = (2/3)B1 (paper tab:ABPs)."""
-    return 2.0 / 3.0 * np.asarray(B1, dtype=float) * np.asarray(tau_r, dtype=float)
+    b1, tr = np.asarray(B1, dtype=float), np.asarray(tau_r, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return np.where(b1 != 0, 2.0 / 3.0 * b1 * tr, np.nan)  # NaN: not an ABP
 
 
 def closest(values, target):

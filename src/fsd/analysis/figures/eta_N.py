@@ -6,6 +6,7 @@ from . import _groups as G
 from . import _style as S
 
 
+@S.journal
 def fig_eta_N(scalars, pdf=None, png=None):
     """η_r ± error against N for every case of the size scene (pullers, pushers, ABPs)."""
     df = G.table(scalars)

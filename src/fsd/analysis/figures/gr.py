@@ -12,6 +12,7 @@ def _read(t):
     return t if isinstance(t, pd.DataFrame) else pd.read_csv(t)
 
 
+@S.journal
 def fig_gr(rdf, contact_mu, pdf=None, png=None):
     """(a) g(r) of pullers (solid) and pushers (dashed) at the φ closest to 0.1, one colour per
     shear rate; inset: density of p·r/r near contact (uniform = 1).  (b) The same for ABPs

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pandas as pd
 
+from . import _style as S
 from ._maps import map_grid
 
 
@@ -15,6 +16,7 @@ def _pick(values, n=4):
     return [v[i] for i in idx]
 
 
+@S.journal
 def fig_map_ori(orientation, pdf=None, png=None):
     """P(p) (paper eq:P(p), uniform = 1): pullers (left), pushers (right), rows at up to four
     shear rates spread over the configured grid.  Map: flow x at the centre, y to the north

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import pandas as pd
 
+from . import _style as S
 from ._maps import map_grid
 from .data import ell_p
 from .map_ori import _pick
 
 
+@S.journal
 def fig_map_ori_r(contact_directions, pdf=None, png=None):
     """P(r/r) of neighbours in the contact shell (uniform = 1): pullers, pushers and ABPs
     (ℓ_p,0 closest to 3a) in columns, up to four shear rates in rows; map as fig:map-ori."""

@@ -6,6 +6,7 @@ from . import _groups as G
 from . import _style as S
 
 
+@S.journal
 def fig_nsd(scalars, pdf=None, png=None):
     """N1/Π0 (main) and N2/Π0 (insets) against Pe; (a) shakers, (b) ABPs.
     Π0 = −tr Σ_p/3 of the γ̇ = 0 run with the same parameters."""

@@ -8,6 +8,7 @@ from . import _groups as G
 from . import _style as S
 
 
+@S.journal
 def fig_ori(scalars, pdf=None, png=None):
     """(a) |⟨p⟩| of ABPs against Pe, with the 1/√N level of random orientations;
     (b) nematic order λ (largest eigenvalue of Q = (3⟨pp⟩ − I)/2) of shakers."""

@@ -13,6 +13,7 @@ def _read(t):
     return t if isinstance(t, pd.DataFrame) else pd.read_csv(t)
 
 
+@S.journal
 def fig_phi_edi0(scalars, samples, frames, pdf=None, png=None):
     """(a) Φ_int/Φ_iso in time, every initial condition, at the smallest and largest φ;
     (b) steady Φ_0/Φ_iso against φ (mean over initial conditions ± its standard error),
@@ -56,7 +57,8 @@ def fig_phi_edi0(scalars, samples, frames, pdf=None, png=None):
             for q, color in (("Phi_hydro_over_iso", "C0"), ("Phi_inter_over_iso", "C3")):
                 if q in h:
                     ins.plot(h["time"], h[q], ls, color=color, lw=0.5)
-        ins.set_title(rf"$\phi={phis[-1]:g}$: total (k), hydro. (blue), interp. (red)", fontsize=5)
+        ins.set_title(rf"$\phi={phis[-1]:g}$", fontsize=5)
+        ins.set_xlabel("black: total, blue: hydro., red: interp.", fontsize=4.5, labelpad=1)
         ins.tick_params(labelsize=5)
     S.panel_labels((a, b))
     S.save(fig, pdf, png)

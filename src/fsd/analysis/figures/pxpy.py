@@ -6,6 +6,7 @@ from . import _groups as G
 from . import _style as S
 
 
+@S.journal
 def fig_pxpy(scalars, pdf=None, png=None):
     """(a) ⟨p_x p_y⟩ against Pe; (b) η_r = 1 + [2.5 + (3B2/γ̇a)⟨p_x p_y⟩]φ (eq:visc_sq)."""
     df = G.table(scalars)

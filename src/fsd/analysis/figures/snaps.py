@@ -29,6 +29,7 @@ def particle_dissipation(ds, frame=-1):
     return np.einsum("pij,pij->p", s, e)
 
 
+@S.journal
 def fig_snaps(runs, pdf=None, png=None):
     """Last frame of each run (one panel per φ), spheres coloured by S_i:(E_s,i + E∞),
     darker = more dissipative; axes in units of a."""

@@ -14,6 +14,7 @@ def _fit_label(name, est):
     return rf"{name}$={est.value:.3g}\pm{est.stderr:.2g}$"
 
 
+@S.journal
 def fig_visc(scalars, pdf=None, png=None):
     """(a) η_r against Pe per (φ, B2); (b) η_r against φ for pullers and pushers at the
     runs closest to Pe ≈ 1 and 10³ and for passive spheres, with the Einstein line, a KD

@@ -11,6 +11,7 @@ from . import _style as S
 from .data import closest, shaker_axis
 
 
+@S.journal
 def fig_visc_phi10(scalars, pdf=None, png=None):
     """(a) η_r against Pe at the φ closest to 0.1: ABPs per ℓ_p, shakers, and the
     Takatori–Brady prediction (eq:Takatori) at ℓ_p,0/a = 1.5; inset: ABPs alone.
