@@ -297,7 +297,9 @@ def _case(r):
 
 
 def _key(r):
-    return (*_case(r), r["integrator"], r["dt"], str(r["tolerance"]), str(r.get("gap_fraction")))
+    if r["integrator"] != "adaptive":
+        return (*_case(r), r["integrator"], r["dt"])
+    return (*_case(r), r["integrator"], r["tolerance"], r.get("gap_fraction", 0.25))
 
 
 def _typed(r):
