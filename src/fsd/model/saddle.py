@@ -14,7 +14,7 @@ where Σ picks the force and torque slots of λ.  The hydrodynamic stresslet is
 S^H = λ_S − R_lub,SU V + R_lub,SE Ẽ.  Without lubrication (``near=None``) this
 is the far-field (``"farfield"``) level.
 
-GMRES is right-preconditioned by
+GMRES (``fsd.model.gmres``) is right-preconditioned by
 
     P = [[Â, −Σᵀ], [0, Ŝ]],   Â = isolated-sphere mobility (1, 3/4, 9/10),
     Ŝ = R_lub,FU(r < 2.1) + Σ Â⁻¹ Σᵀ,
@@ -29,9 +29,28 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import LinearOperator, gmres
 
 from ..operators.ichol import IncompleteCholesky
+from .gmres import gmres
+
+_BLAS = None
+
+
+def _one_blas_thread():
+    """A context in which BLAS runs on one thread.
+
+    The Krylov vectors (17N) are too short for threaded BLAS to pay off, and on
+    a busy machine each threaded call can cost milliseconds in thread wake-ups
+    (measured here: np.linalg.norm of 17408 numbers took 7-12 ms with two
+    OpenBLAS threads against 4 microseconds with one).
+    """
+    global _BLAS
+    if _BLAS is None:
+        from threadpoolctl import ThreadpoolController
+
+        _BLAS = ThreadpoolController()
+    return _BLAS.limit(limits=1, user_api="blas")
+
 
 #: isolated-sphere self mobilities per packed slot [F(3), L(3), S(5)]
 SELF_MOBILITY = np.array([1.0] * 3 + [0.75] * 3 + [0.9] * 5)
@@ -118,49 +137,39 @@ class SaddlePointSolver:
 
     # -- the solve -----------------------------------------------------------
     def solve(self, E_tilde, F_ext, *, tol=1e-3, x0=None, restart=50, maxiter=500):
+        """Solve to a relative residual ``tol``; ``x0`` is a warm start (``.z``).
+
+        Raises SolverError, with the iteration count and the residual, when
+        GMRES stops above the tolerance.
+        """
+        with _one_blas_thread():
+            return self._solve(E_tilde, F_ext, tol, x0, restart, maxiter)
+
+    def _solve(self, E_tilde, F_ext, tol, x0, restart, maxiter):
         b = self.rhs(E_tilde, F_ext)
         bnorm = float(np.linalg.norm(b))
-        n = self.n
         if bnorm == 0.0:
-            z = np.zeros(self.size)
-            return self._finish(z, E_tilde, 0, 0.0)
-        z0 = np.zeros(self.size) if x0 is None else np.asarray(x0, dtype=np.float64).copy()
-        r0 = b - self.matvec(z0)
-        r0norm = float(np.linalg.norm(r0))
-        if r0norm <= tol * bnorm:
-            return self._finish(z0, E_tilde, 0, r0norm / bnorm)
-        count = [0]
-
-        def _count(_):
-            count[0] += 1
-
-        if self.precondition:
-            op = LinearOperator(
-                (self.size,) * 2, matvec=lambda w: self.matvec(self.precond(w)), dtype=np.float64
-            )
-        else:  # dtype given: scipy would otherwise probe with one extra product
-            op = LinearOperator((self.size,) * 2, matvec=self.matvec, dtype=np.float64)
-        w, info = gmres(
-            op,
-            r0,
-            rtol=tol * bnorm / r0norm,
-            atol=0.0,
-            restart=min(restart, self.size),
-            maxiter=max(1, maxiter // max(1, min(restart, self.size))),
-            callback=_count,
-            callback_type="pr_norm",
+            return self._finish(np.zeros(self.size), E_tilde, 0, 0.0)
+        if x0 is not None and np.shape(x0) != (self.size,):
+            raise ValueError(f"SaddlePointSolver: x0 must have length {self.size}")
+        z, iterations, _ = gmres(
+            self.matvec,
+            b,
+            x0=x0,
+            M=self.precond if self.precondition else None,
+            tol=tol,
+            restart=restart,
+            maxiter=maxiter,
         )
-        dz = self.precond(w) if self.precondition else w
-        z = z0 + dz
         res = float(np.linalg.norm(b - self.matvec(z))) / bnorm
-        if info != 0 or not np.isfinite(res) or res > 1.5 * tol:
+        if not np.isfinite(res) or res > 1.5 * tol:
             raise SolverError(
                 f"GMRES did not converge: relative residual {res:.3g} > {tol:g} "
-                f"after {count[0]} iterations (N = {n})",
-                iterations=count[0],
+                f"after {iterations} iterations (N = {self.n})",
+                iterations=iterations,
                 residual=res,
             )
-        return self._finish(z, E_tilde, count[0], res)
+        return self._finish(z, E_tilde, iterations, res)
 
     def _finish(self, z, E_tilde, iterations, residual):
         lam, V = self._split(z)

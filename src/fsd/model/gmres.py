@@ -1,0 +1,88 @@
+"""Restarted, right-preconditioned GMRES (Saad & Schultz 1986; Saad,
+"Iterative Methods for Sparse Linear Systems", 2003, §6.5 and §9.3.2).
+
+Arnoldi with classical Gram–Schmidt applied twice (CGS2: two matrix–vector
+BLAS products per iteration instead of a Python loop of dot products), Givens
+rotations for the least-squares problem, and right preconditioning, so the
+residual it monitors is the true residual of A x = b.  scipy's ``gmres``
+spent more time in its own bookkeeping than in our operator products at
+N = 1024 (bench/bench_solve.py); this one spends almost none.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import solve_triangular
+
+
+def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
+    """Solve A x = b to ‖b − A x‖ ≤ tol ‖b‖.
+
+    ``A`` and ``M`` (the preconditioner inverse, applied on the right) are
+    callables on 1-D float64 arrays.  Returns ``(x, iterations, residual)``
+    with the relative residual of the Arnoldi estimate; the caller may check
+    the true residual.
+    """
+    b = np.asarray(b, dtype=np.float64)
+    n = b.shape[0]
+    x = np.zeros(n) if x0 is None else np.array(x0, dtype=np.float64)
+    bnorm = float(np.linalg.norm(b))
+    if bnorm == 0.0:
+        return np.zeros(n), 0, 0.0
+    m = max(1, min(restart, n))
+    target = tol * bnorm
+    total = 0
+    resid = math.inf
+    V = np.empty((m + 1, n))
+    while True:
+        r = b - A(x)
+        beta = float(np.linalg.norm(r))
+        resid = beta / bnorm
+        if beta <= target or total >= maxiter:
+            return x, total, resid
+        V[0] = r / beta
+        H = np.zeros((m + 1, m))
+        g = np.zeros(m + 1)
+        g[0] = beta
+        cs = np.zeros(m)
+        sn = np.zeros(m)
+        k = 0
+        for j in range(m):
+            w = A(M(V[j]) if M is not None else V[j])
+            Vj = V[: j + 1]
+            h = Vj @ w
+            w -= h @ Vj
+            h2 = Vj @ w  # second pass: orthogonality to rounding
+            w -= h2 @ Vj
+            h += h2
+            hn = float(np.linalg.norm(w))
+            H[: j + 1, j] = h
+            H[j + 1, j] = hn
+            for i in range(j):  # earlier rotations on the new column
+                t = cs[i] * H[i, j] + sn[i] * H[i + 1, j]
+                H[i + 1, j] = -sn[i] * H[i, j] + cs[i] * H[i + 1, j]
+                H[i, j] = t
+            rho = math.hypot(H[j, j], H[j + 1, j])
+            if rho == 0.0:
+                cs[j], sn[j] = 1.0, 0.0
+            else:
+                cs[j], sn[j] = H[j, j] / rho, H[j + 1, j] / rho
+            H[j, j] = rho
+            H[j + 1, j] = 0.0
+            g[j + 1] = -sn[j] * g[j]
+            g[j] = cs[j] * g[j]
+            k = j + 1
+            total += 1
+            breakdown = hn <= 1e-14 * beta
+            if not breakdown:
+                V[j + 1] = w / hn
+            if abs(g[j + 1]) <= target or total >= maxiter or breakdown:
+                break
+        y = solve_triangular(H[:k, :k], g[:k])  # upper triangular after the rotations
+        dx = y @ V[:k]
+        x = x + (M(dx) if M is not None else dx)
+        resid = abs(g[k]) / bnorm
+        if resid <= tol or total >= maxiter:
+            return x, total, resid
