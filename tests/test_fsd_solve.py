@@ -305,3 +305,42 @@ def test_dilute_shaker_viscosity_eq_visc_sq():
     assert abs(pxpy) > 0.01  # the orientation term really is tested
     # pair interactions add O(phi^2): 2 % of eta_r - 1
     assert eta_r - 1 == pytest.approx(theory - 1, rel=0.02)
+
+
+@pytest.mark.parametrize("model", ["farfield", "fsd"])
+def test_anchors_1_and_2_isolated_sphere_and_shaker(model):
+    L = 40.0
+    box = fsd.Box(L)
+    x = np.array([[3.0, 4.0, 5.0]])
+    F = np.array([[0.2, -0.4, 0.1]])
+    T = np.array([[0.0, 0.3, -0.6]])
+    sol = solve(x, box, forces=F, torques=T, model=model, tol=1e-8)
+    # Hasimoto: 1 - 2.837297/L + (4 pi/3)/L^3 and (3/4)(1 - (4 pi/3)/L^3) (physics.md §5)
+    assert np.allclose(sol.U, F * (1 - 2.8372974795 / L + 4 * math.pi / 3 / L**3), rtol=1e-6)
+    assert np.allclose(sol.Omega, 0.75 * T * (1 - 4 * math.pi / 3 / L**3), rtol=1e-6)
+    p = np.array([[2.0, -1.0, 2.0]]) / 3.0
+    sol = solve(x, box, orientations=p, B2=0.2, model=model, tol=1e-8)
+    S_iso = 4 * math.pi * ETA * 0.2 * (np.outer(p[0], p[0]) - np.eye(3) / 3)
+    # a lattice of stresslets changes S only at O(phi) = O(L^-3)
+    assert np.allclose(sol.S[0], S_iso, atol=20 / L**3 * np.abs(S_iso).max())
+    assert p[0] @ sol.S[0] @ p[0] > 0  # pullers: positive along p
+
+
+def test_anchor4_grand_resistance_is_symmetric_positive_definite():
+    from fsd.model.dense import grand_resistance
+
+    x, _, box = random_packing(12, 0.4, seed=2, min_gap=0.005)
+    R = grand_resistance(x, fsd.Box(box.L, 0.3))
+    assert np.allclose(R, R.T, atol=1e-9 * np.abs(R).max())
+    assert np.linalg.eigvalsh(0.5 * (R + R.T)).min() > 0
+
+
+@pytest.mark.parametrize("model", ["farfield", "fsd"])
+def test_anchor6_tilt_plus_and_minus_half_agree(model):
+    x, p, box = random_packing(16, 0.3, seed=3, min_gap=0.01)
+    out = []
+    for tilt in (0.5, -0.5):
+        b = fsd.Box(box.L, tilt, wrap=False)
+        s = solve(b.wrap(x), b, shear_rate=1.0, orientations=p, B2=0.2, model=model, tol=1e-8)
+        out.append(np.concatenate([s.U.ravel(), s.Omega.ravel(), s.S.ravel()]))
+    assert np.allclose(out[0], out[1], atol=1e-5 * np.abs(out[0]).max())
