@@ -157,7 +157,12 @@ class Box:
         )
         # the kernel's images refer to the wrapped fractional positions; make
         # them refer to the positions as given: x = H (s + offset)
-        offset = np.rint(np.linalg.solve(self.lattice, x.T).T - s).astype(np.int64)
+        Lx, Ly, Lz = self.L
+        raw = np.empty_like(x)  # unwrapped fractional coordinates, H^-1 x
+        raw[:, 1] = x[:, 1] / Ly
+        raw[:, 0] = (x[:, 0] - self.shift * raw[:, 1]) / Lx
+        raw[:, 2] = x[:, 2] / Lz
+        offset = np.rint(raw - s).astype(np.int64)
         img = img + offset[i] - offset[j]
         r = np.sqrt(np.einsum("pk,pk->p", d, d))
         return PairList(i=i, j=j, d=d, r=r, image=img, cutoff=cutoff)

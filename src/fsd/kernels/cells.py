@@ -132,6 +132,7 @@ def _build_cells(s, n1, n2, n3):
 def _visit(
     i,
     s,
+    ss,
     Lx,
     Ly,
     Lz,
@@ -158,6 +159,9 @@ def _visit(
     c2 = (c // n3) % n2
     c3 = c % n3
     k = 0
+    si0 = s[i, 0]
+    si1 = s[i, 1]
+    si2 = s[i, 2]
     for o1 in range(-m1, m1 + 1):
         q1, w1 = _floordiv(c1 + o1, n1)
         for o2 in range(-m2, m2 + 1):
@@ -166,6 +170,17 @@ def _visit(
                 q3, w3 = _floordiv(c3 + o3, n3)
                 w = (w1 * n2 + w2) * n3 + w3
                 for t in range(start[w], start[w + 1]):
+                    # distance first (cell-sorted copy: contiguous reads); the
+                    # rarely true r2 < rc2 test keeps the branches predictable
+                    f1 = ss[t, 0] + q1 - si0
+                    f2 = ss[t, 1] + q2 - si1
+                    f3 = ss[t, 2] + q3 - si2
+                    dx = f1 * Lx + f2 * shift
+                    dy = f2 * Ly
+                    dz = f3 * Lz
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if r2 >= rc2:
+                        continue
                     j = order[t]
                     if j < i:
                         continue
@@ -173,24 +188,16 @@ def _visit(
                         # self images: keep one of each +-n pair, drop n = 0
                         if q1 < 0 or (q1 == 0 and (q2 < 0 or (q2 == 0 and q3 <= 0))):
                             continue
-                    f1 = s[j, 0] + q1 - s[i, 0]
-                    f2 = s[j, 1] + q2 - s[i, 1]
-                    f3 = s[j, 2] + q3 - s[i, 2]
-                    dx = f1 * Lx + f2 * shift
-                    dy = f2 * Ly
-                    dz = f3 * Lz
-                    r2 = dx * dx + dy * dy + dz * dz
-                    if r2 < rc2:
-                        if write:
-                            p = base + k
-                            out_j[p] = j
-                            out_d[p, 0] = dx
-                            out_d[p, 1] = dy
-                            out_d[p, 2] = dz
-                            out_img[p, 0] = q1
-                            out_img[p, 1] = q2
-                            out_img[p, 2] = q3
-                        k += 1
+                    if write:
+                        p = base + k
+                        out_j[p] = j
+                        out_d[p, 0] = dx
+                        out_d[p, 1] = dy
+                        out_d[p, 2] = dz
+                        out_img[p, 0] = q1
+                        out_img[p, 1] = q2
+                        out_img[p, 2] = q3
+                    k += 1
     return k
 
 
@@ -203,6 +210,11 @@ def _pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
     """
     n = s.shape[0]
     cell_of, start, order = _build_cells(s, n1, n2, n3)
+    ss = np.empty_like(s)  # positions in cell order
+    for t in range(n):
+        ss[t, 0] = s[order[t], 0]
+        ss[t, 1] = s[order[t], 1]
+        ss[t, 2] = s[order[t], 2]
     rc2 = rc * rc
     counts = np.zeros(n + 1, dtype=np.int64)
     dummy_j = np.empty(0, dtype=np.int64)
@@ -212,6 +224,7 @@ def _pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
         counts[i + 1] = _visit(
             i,
             s,
+            ss,
             Lx,
             Ly,
             Lz,
@@ -245,6 +258,7 @@ def _pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
         _visit(
             i,
             s,
+            ss,
             Lx,
             Ly,
             Lz,
