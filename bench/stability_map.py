@@ -383,20 +383,20 @@ def _grid(rows):
     """Outcome grid: S stable and within 2 s.e. of the reference, S* stable but not
     within, O overlap, N NaN, F solver failure, with solves per unit time."""
     cells = list(dict.fromkeys(_cell(r) for r in rows))
-    keys = list(dict.fromkeys((r["model"], r["phi"], r["case"]) for r in rows))
+    keys = list(dict.fromkeys(_case(r) for r in rows))
     code = {"stable": "S", "overlap": "O", "nan": "N", "solver": "F"}
     out = [
         "## Outcome grid",
         "",
         "S: stable, all observables within 2 s.e. of the reference; S*: stable, not within; "
         "O: overlap beyond max_overlap; N: NaN; F: solver failure; D: adaptive step at "
-        "dt_min. In brackets: solves per unit time.",
+        "dt_min. In brackets: solves per unit time. A case whose reference failed has no S.",
         "",
-        "| model | phi | case | " + " | ".join(cells) + " |",
-        "|---|---|---|" + "---|" * len(cells),
+        "| model | N | phi | case | " + " | ".join(cells) + " |",
+        "|---|---|---|---|" + "---|" * len(cells),
     ]
     for k in keys:
-        got = {_cell(r): r for r in rows if (r["model"], r["phi"], r["case"]) == k}
+        got = {_cell(r): r for r in rows if _case(r) == k}
         vals = []
         for c in cells:
             r = got.get(c)
@@ -407,7 +407,7 @@ def _grid(rows):
             if o == "S" and not r["within_2se"]:
                 o = "S*"
             vals.append(f"{o} ({r['solves_per_time']:.0f})")
-        out.append(f"| {k[0]} | {k[1]:g} | {k[2]} | " + " | ".join(vals) + " |")
+        out.append(f"| {k[0]} | {k[3]:g} | {k[1]:g} | {k[2]} | " + " | ".join(vals) + " |")
     return out
 
 
