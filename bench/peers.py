@@ -254,6 +254,11 @@ def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap):
     Sj = jfsd_tensor(np.load(sfile))
     Sf = sol.S
     rel = float(np.linalg.norm(Sj - Sf) / np.linalg.norm(Sf))
+    # fsd's own error at tol: against an untimed fsd solve at tol 1e-5 (same model)
+    Sref = solve(x, box, shear_rate=1.0, model="fsd", tol=1e-5).S
+    nref = np.linalg.norm(Sref)
+    rel_ref_jfsd = float(np.linalg.norm(Sj - Sref) / nref)
+    rel_ref_fsd = float(np.linalg.norm(Sf - Sref) / nref)
     V = box.volume
     etaf = 1.0 + Sf[:, 0, 1].sum() / (V * eta)
     etaj = 1.0 + Sj[:, 0, 1].sum() / (V * eta)
@@ -272,6 +277,8 @@ def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap):
         jfsd_one_step_call_s=tj1,
         fsd_iterations=sol.iterations,
         stresslet_rel_diff=rel,
+        jfsd_vs_fsdref=rel_ref_jfsd,
+        fsd_vs_fsdref=rel_ref_fsd,
         eta_r_fsd=float(etaf),
         eta_r_jfsd=float(etaj),
         Sxy_mean_fsd=float(Sf[:, 0, 1].mean()),
@@ -339,6 +346,8 @@ def write_report(rows, info, args):
         "ratios",
         "fsd_iterations",
         "stresslet_rel_diff",
+        "jfsd_vs_fsdref",
+        "fsd_vs_fsdref",
         "eta_r_fsd",
         "eta_r_jfsd",
         "Sxy_mean_fsd",
@@ -376,16 +385,17 @@ def write_report(rows, info, args):
         md += ["## JFSD could not be installed or run", "", "```", info["error"], "```", ""]
     md += [
         "| N | fsd step [s] | JFSD step [s] | ratio JFSD/fsd (median) | per-repeat ratios |"
-        " ‖S_J − S_f‖/‖S_f‖ | η_r fsd | η_r JFSD |",
-        "|---|---|---|---|---|---|---|---|",
+        " ‖S_J − S_f‖/‖S_f‖ | JFSD vs fsd(1e-5) | fsd vs fsd(1e-5) | η_r fsd | η_r JFSD |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         if "error" in r:
-            md.append(f"| {r['N']} | error: {r['error']} | | | | | | |")
+            md.append(f"| {r['N']} | error: {r['error']} | | | | | | | | |")
             continue
         md.append(
             f"| {r['N']} | {r['fsd_median_s']:.3f} | {r['jfsd_median_s']:.3f} | "
             f"**{r['ratio']:.1f}** | {r['ratios']} | {r['stresslet_rel_diff']:.2e} | "
+            f"{r['jfsd_vs_fsdref']:.2e} | {r['fsd_vs_fsdref']:.2e} | "
             f"{r['eta_r_fsd']:.4f} | {r['eta_r_jfsd']:.4f} |"
         )
     ok = [r for r in rows if "error" not in r]
@@ -393,6 +403,12 @@ def write_report(rows, info, args):
     for r in ok:
         met = "met" if r["ratio"] >= 20 else f"NOT met (reached {r['ratio']:.1f}x)"
         md.append(f"- N = {r['N']}: fsd ≥ 20× faster than JFSD: {met}.")
+        agree = "yes" if r["jfsd_vs_fsdref"] <= 2 * args.tol else "NO"
+        md.append(
+            f"- N = {r['N']}: stresslets agree to within ~ε (≤ 2ε against the fsd tol-1e-5 "
+            f"solve): {agree}; JFSD {r['jfsd_vs_fsdref']:.2e}, fsd at ε "
+            f"{r['fsd_vs_fsdref']:.2e}."
+        )
     md += [
         "",
         "## Stresslet conversion",
