@@ -348,6 +348,8 @@ def figure_inputs(cfg: WorkflowConfig, fig: str) -> dict[str, list[str]]:
         pullers = [r for r in shakers if r.case.B2 > 0]
         b2 = _closest([r.case.B2 for r in pullers], 0.2)
         sel = [r for r in pullers if r.case.B2 == b2]
+        sheared = [r for r in sel if r.shear_rate > 0]
+        sel = sheared or sel  # fig:snaps is sheared (gamma-dot = 0.1)
         gd = _closest([r.shear_rate for r in sel], 0.1)
         sel = [r for r in sel if r.shear_rate == gd and r.seed == min(x.seed for x in sel)]
         phis = sorted({r.phi for r in sel})

@@ -57,7 +57,7 @@ def fig_snaps(runs, pdf=None, png=None):
             vmax=np.max(d) + 1e-300,
             depthshade=False,
         )
-        ax.set_box_aspect(L)
+        ax.set_box_aspect(tuple(float(v) for v in L))  # a copy: matplotlib rescales arrays in place
         ax.set_xlim(0, L[0])
         ax.set_ylim(0, L[1])
         ax.set_zlim(0, L[2])
@@ -65,6 +65,7 @@ def fig_snaps(runs, pdf=None, png=None):
         ax.set_ylabel("y", labelpad=-10)
         ax.set_zlabel("z", labelpad=-10)
         ax.tick_params(labelsize=4, pad=-3)
+        ax.minorticks_off()
         ax.set_title(rf"$\phi={phi:g}$, $B_2={b2:g}$, $\dot\gamma={gd:g}$, $N={x.shape[0]}$")
     if not runs:
         S.note(axes[0][0], "no runs")
