@@ -291,3 +291,50 @@ def test_ci_workflow_end_to_end(tmp_path):
         for ext in ("pdf", "png"):
             f = wf / "results" / "figures" / f"{fig}.{ext}"
             assert f.exists() and f.stat().st_size > 1000, f
+
+
+# -- every plotting function, in process ------------------------------------------
+
+
+def test_every_figure_draws_from_short_runs(tmp_path):
+    """The CI scenes, much shorter, simulated, reduced and plotted in this process.
+
+    Exercises every rule's Python (run configs, fsd.runs.driver.run, the reductions,
+    the merges, each figure function) without the Snakemake process overhead.
+    """
+    from fsd.analysis import figures as F
+    from fsd.analysis.figures import data as D
+    from fsd.runs.driver import run
+    from fsd.workflow_config import CURVES, figure_inputs
+
+    raw = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    for scene in raw["scenes"].values():
+        scene["t_end"] = 0.4
+        scene["output"] = {"frame_every": 5, "series_every": 1, "checkpoint_every": 400}
+    cfg = load_workflow_config(raw)
+    root = tmp_path / "results"
+    for name, (_r, rc) in expand_runs(cfg).items():
+        nc = root / "runs" / f"{name}.nc"
+        run(rc, nc, threads=1, progress=False)
+        t = root / "tables" / "runs" / name
+        D.reduce_run(nc, t / "scalars.csv", t / "samples.csv", t / "frames.csv", groups=4)
+    for fig in cfg.figures:
+        kw = {}
+        for kind, names in figure_inputs(cfg, fig).items():
+            if kind == "runs":
+                kw["runs"] = [str(root / "runs" / f"{n}.nc") for n in names]
+                continue
+            if kind in CURVES:
+                for n in names:
+                    t = root / "tables" / "runs" / n
+                    if not (t / "rdf.csv").exists():
+                        D.reduce_run_curves(
+                            root / "runs" / f"{n}.nc", {c: t / f"{c}.csv" for c in CURVES}
+                        )
+            paths = [root / "tables" / "runs" / n / f"{kind}.csv" for n in names]
+            out = root / "tables" / fig / f"{kind}.csv"
+            (D.merge_scalars if kind == "scalars" else D.merge_long)(paths, out)
+            kw[kind] = str(out)
+        png = root / "figures" / f"{fig}.png"
+        getattr(F, fig)(**kw, pdf=None, png=png)
+        assert png.stat().st_size > 1000, fig
