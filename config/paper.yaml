@@ -13,9 +13,9 @@
 # runs sit at Pe about ten times below the first points of fig:visc-phi10, so the
 # grid starts at 0.01; the upper end is the tables' 3.
 #
-# Run lengths are not given in the paper; they are our choice: shakers 200 a/|B2|
-# time units at least 10 tau_a for B2 = 0.05 (tau_a = 20), ABPs 600 (4 tau_r for
-# the slowest, tau_r = 150).  Resources are per simulate job.
+# Run lengths are not given in the paper; they are our choice: shakers
+# t_end = 200 (10 tau_a for the slowest, B2 = 0.05, tau_a = 20), ABPs 600 (4 tau_r
+# for the slowest, tau_r = 150).  Resources are per simulate job.
 description: "paper scale: N = 1024 (size scene to 8192), tab:shakers and tab:ABPs"
 reduce: {groups: 16}
 scenes:
