@@ -79,22 +79,26 @@ def test_trajectory_round_trips_through_xarray(tmp_path):
         assert np.allclose(n, np.round(n), atol=1e-8)
 
 
-def test_resume_after_interruption_is_bitwise_identical(tmp_path, monkeypatch):
-    ref, _ = arrays(run(BASE, tmp_path / "ref.nc"))
-    # interrupt in the middle of a checkpoint interval
+def interrupt_at(monkeypatch, cfg, out, step):
+    """Run cfg into out and stop it (KeyboardInterrupt) when it reaches step."""
     real_advance = driver.Simulation.advance
 
     def dying(self, state, ev):
-        if state.step == 137:
+        if state.step == step:
             raise KeyboardInterrupt
         return real_advance(self, state, ev)
 
     monkeypatch.setattr(driver.Simulation, "advance", dying)
     with pytest.raises(KeyboardInterrupt):
-        run(BASE, tmp_path / "b.nc")
+        run(cfg, out)
+    monkeypatch.setattr(driver.Simulation, "advance", real_advance)
+
+
+def test_resume_after_interruption_is_bitwise_identical(tmp_path, monkeypatch):
+    ref, _ = arrays(run(BASE, tmp_path / "ref.nc"))
+    interrupt_at(monkeypatch, BASE, tmp_path / "b.nc", 137)  # mid checkpoint interval
     assert not (tmp_path / "b.nc").exists()
     assert (tmp_path / "b.nc.parts" / "checkpoint.npz").exists()
-    monkeypatch.setattr(driver.Simulation, "advance", real_advance)
     with pytest.raises(FileExistsError, match="--resume"):
         run(BASE, tmp_path / "b.nc")
     # debris of a kill: a half-written temporary file and a segment written
@@ -209,17 +213,7 @@ def test_fsd_run_resumes_bitwise(tmp_path, monkeypatch):
     }
     ref, _ = arrays(run(cfg, tmp_path / "ref.nc"))
     assert np.all(ref["gmres_iterations"][1:] > 0)
-    real_advance = driver.Simulation.advance
-
-    def dying(self, state, ev):
-        if state.step == 15:
-            raise KeyboardInterrupt
-        return real_advance(self, state, ev)
-
-    monkeypatch.setattr(driver.Simulation, "advance", dying)
-    with pytest.raises(KeyboardInterrupt):
-        run(cfg, tmp_path / "b.nc")
-    monkeypatch.setattr(driver.Simulation, "advance", real_advance)
+    interrupt_at(monkeypatch, cfg, tmp_path / "b.nc", 15)
     got, _ = arrays(run(cfg, tmp_path / "b.nc", resume=True))
     for k in ref:
         assert np.array_equal(ref[k], got[k]), k

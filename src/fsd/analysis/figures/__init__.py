@@ -40,20 +40,4 @@ def module_file(fig: str) -> str:
     return str(Path(__file__).parent / f"{fig.removeprefix('fig_')}.py")
 
 
-__all__ = [
-    "fig_snaps",
-    "fig_phi_edi0",
-    "fig_Pe_edi",
-    "fig_visc",
-    "fig_visc_phi10",
-    "fig_nsd",
-    "fig_pxpy",
-    "fig_ori",
-    "fig_map_ori",
-    "fig_gr",
-    "fig_adf_shear",
-    "fig_map_ori_r",
-    "fig_eta_N",
-    "FIGURE_FUNCTIONS",
-    "module_file",
-]
+__all__ = [*FIGURE_FUNCTIONS, "FIGURE_FUNCTIONS", "module_file"]
