@@ -122,8 +122,12 @@ def ensure_venv() -> dict:
                 "then pip install jax==0.4.18 jaxlib==0.4.18 (jfsd pins jax==0.4.17, whose "
                 "jaxlib 0.4.14-0.4.17 has no wheel for this Python; pip warns of the conflict)"
             )
+        (PEER / "install.json").write_text(json.dumps(info["notes"]))
     else:
-        info["notes"].append("venv existed already; not reinstalled (see install.log)")
+        facts = PEER / "install.json"
+        if facts.exists():
+            info["notes"] += json.loads(facts.read_text())
+        info["notes"].append("(venv built by an earlier run and reused; see install.log)")
     tables = RUN / "files"
     if not (tables / "ResTableVals.npy").exists():
         sd = PEER / "sdist"
@@ -149,10 +153,11 @@ def ensure_venv() -> dict:
             for name in ("ResTableDist.npy", "ResTableVals.npy"):
                 member = tf.getmember(f"jfsd-{JFSD_VERSION}/files/{name}")
                 (tables / name).write_bytes(tf.extractfile(member).read())
-        info["notes"].append(
-            "the jfsd wheel lacks files/ResTable{Dist,Vals}.npy, which main.py loads from the "
-            "working directory; extracted from the jfsd 0.2.2 sdist"
-        )
+    info["notes"].append(
+        "the jfsd wheel lacks files/ResTable{Dist,Vals}.npy, which main.py loads from the "
+        "working directory; they are extracted from the jfsd 0.2.2 sdist (pip download "
+        "--no-binary) into results/bench/peers/run/files"
+    )
     rc, out = run([str(py), "-m", "pip", "freeze"], log)
     keep = ("jfsd", "jax", "jaxlib", "numpy", "scipy", "jraph")
     info["versions"] = {
