@@ -1,43 +1,61 @@
 # Default workflow configuration: every figure of the paper at reduced scale on
 # one small (2-core) machine.  `snakemake -j2` uses it; see workflow/README.md.
 #
-# Model level: `model: none` (free draining) in every scene, because that is
-# the only level implemented in this version.  The paper needs `fsd`; each
-# scene switches with its one `model:` line when the FSD solve lands (then N,
-# t_end and dt must be re-chosen from the measured cost and errors of that level).
-# Scale choices (N = 128, t_end of 4 tau_a for B2 = 0.2 shakers and 0.4 tau_r for
-# the slowest ABPs) are set by run time, not yet by measured errors.
-description: "default, reduced scale: N = 128 (size scene 128-512), free draining"
+# Model level and time step, per scene (measured, N = 128 unless noted, one
+# thread, 2026-12-15; the commands are in workflow/README.md "Choosing the
+# model level"):
+# - fsd + heun at dt = 0.025 (the paper's model, 80 solves per unit time) ran
+#   t = 10 without failure in the stiffest cells of every scene: phi = 0.45 at
+#   rest (B2 = +-0.2), phi = 0.4 at gamma-dot = 3, ABPs (B1 = 0.1) at
+#   gamma-dot = 3, passive phi = 0.4; smallest gap -0.02 (the limit is -0.1);
+#   1.3-1.7 s per unit of simulated time (3.7 s at N = 512).
+# - The cheaper levels are not cheaper here: without lubrication the stiff
+#   repulsion (1/kappa = 0.01) needs the paper's dt = 0.001, and both `none`
+#   and `farfield` with heun at dt = 0.025 overlap particles beyond the limit
+#   within the first unit of time; `none` + euler at dt = 0.001 costs 0.6 s per
+#   unit of time and has no hydrodynamic interactions at all (eta_r stays at
+#   Einstein's 1 + 2.5 phi plus the active and contact parts).
+# - Accuracy of heun at dt = 0.025 under fsd: within two standard errors of the
+#   euler dt = 0.001 reference for eta_r, Phi_int and <p_x p_y> in the
+#   reduced stability map (bench/stability_map.py, N = 64-128, short runs;
+#   issue 6), at 12.5x fewer solves.
+# Run lengths are set by the 3-hour budget: t_end = 20 is 4 tau_a for B2 = 0.2
+# shakers (1 tau_a for B2 = 0.05, whose points are the least converged), 60 is
+# 0.4-4 tau_r for the ABPs.
+description: "default, reduced scale: N = 128 (size scene 128-512), fsd, heun dt = 0.025"
 reduce: {groups: 8}
 scenes:
   shakers:
     description: "tab:shakers, reduced: 4 phi, B2 = +-0.05 and +-0.2, 6 shear rates"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun       # the paper: euler at dt = 0.001; see the header
     N: [128]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{B2: 0.05}, {B2: -0.05}, {B2: 0.2}, {B2: -0.2}]
     shear_rate: [0, 0.01, 0.1, 0.3, 1, 3]
     seeds: [1]
     rest_seeds: [1, 2, 3]  # three initial conditions at rest (fig:phi-edi0)
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 20.0
-    output: {frame_every: 100, series_every: 10, checkpoint_every: 5000}
+    output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
     resources: {mem_mb: 1000, runtime: 30}
   shakers_rest:
     description: "tab:shakers last row: extra phi without shear"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun       # the paper: euler at dt = 0.001; see the header
     N: [128]
     phi: [0.05, 0.15, 0.25, 0.35, 0.45]
     cases: [{B2: 0.2}, {B2: -0.2}]
     shear_rate: [0]
     rest_seeds: [1, 2, 3]
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 20.0
-    output: {frame_every: 100, series_every: 10, checkpoint_every: 5000}
+    output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
     resources: {mem_mb: 1000, runtime: 30}
   abps:
     description: "tab:ABPs: five persistence lengths at phi = 0.1"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun       # the paper: euler at dt = 0.001; see the header
     N: [128]
     phi: [0.1]
     cases:
@@ -47,29 +65,31 @@ scenes:
       - {B1: 0.1, tau_r: 45.0}     # l_p = 3
       - {B1: 0.1, tau_r: 150.0}    # l_p = 10
     shear_rate: [0, 0.01, 0.1, 0.3, 1, 3]
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 60.0
-    output: {frame_every: 200, series_every: 10, checkpoint_every: 5000}
+    output: {frame_every: 8, series_every: 1, checkpoint_every: 400}
     resources: {mem_mb: 1000, runtime: 60}
   passive:
     description: "passive spheres (activity off) for the Krieger-Dougherty fit"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun       # the paper: euler at dt = 0.001; see the header
     N: [128]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{}]
     shear_rate: [1]
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 20.0
-    output: {frame_every: 100, series_every: 10, checkpoint_every: 5000}
+    output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
     resources: {mem_mb: 1000, runtime: 30}
   size:
     description: "fig:eta-N: size dependence at a small shear rate"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun       # the paper: euler at dt = 0.001; see the header
     N: [128, 256, 512]
     phi: [0.1]
     cases: [{B2: 0.2}, {B2: -0.2}, {B1: 0.1, tau_r: 150.0}]
     shear_rate: [0.001]
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 20.0
-    output: {frame_every: 100, series_every: 10, checkpoint_every: 5000}
+    output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
     resources: {mem_mb: 2000, runtime: 60}
