@@ -2,8 +2,8 @@
 # one small (2-core) machine.  `snakemake -j2` uses it; see workflow/README.md.
 #
 # Model level and time step, per scene (measured, N = 128 unless noted, one
-# thread, 2026-12-15; the commands are in workflow/README.md "Choosing the
-# model level"):
+# thread, 2026-12-15; how to measure a cell: workflow/README.md, "Model level
+# and time step"):
 # - fsd + heun at dt = 0.025 (the paper's model, 80 solves per unit time) ran
 #   t = 10 without failure in the stiffest cells of every scene: phi = 0.45 at
 #   rest (B2 = +-0.2), phi = 0.4 at gamma-dot = 3, ABPs (B1 = 0.1) at

@@ -1,11 +1,15 @@
 # The paper's parameter tables (tab:shakers, tab:ABPs), N = 1024 (up to 8192
-# for fig:eta-N), dt = 0.001, kappa^-1 = 0.01 a, tau_e = 0.1 (F0 = 10).
+# for fig:eta-N), kappa^-1 = 0.01 a, tau_e = 0.1 (F0 = 10).
 # Meant for a cluster:
 #   snakemake --workflow-profile profiles/slurm --configfile config/paper.yaml
 #
-# Model level: the paper uses `fsd`.  This version implements only `none`
-# (free draining), so every scene says `model: none`; switch each scene's
-# `model:` line to `fsd` when the FSD solve lands.
+# Model level and integrator: `fsd`, as in the paper, with heun at dt = 0.025.
+# The paper integrates with euler at dt = 0.001; heun at 0.025 matched that
+# reference within two standard errors in the reduced stability map
+# (bench/stability_map.py, issue 6) at 12.5x fewer solves.  For the paper's own
+# scheme set `integrator: euler`, `dt: 1.0e-3`, multiply every `*_every` by 25
+# and every runtime by about 13.  Runtimes below: 0.8 s per solve at N = 1024
+# measured on 2 threads (bench/bench_solve.py), with a factor of two to spare.
 #
 # Shear-rate grid.  The tables give only "gamma-dot in [0, 3]".  Reconstruction:
 # 0 (the rest state every Phi_0, Pi_0 and D0 normalisation needs), then a 1-2-5
@@ -21,35 +25,38 @@ reduce: {groups: 16}
 scenes:
   shakers:
     description: "tab:shakers rows 1-3"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun
     N: [1024]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{B2: 0.05}, {B2: -0.05}, {B2: 0.1}, {B2: -0.1}, {B2: 0.2}, {B2: -0.2}]
     shear_rate: &grid [0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 3]
     seeds: [1]
     rest_seeds: [1, 2, 3]  # three initial conditions (fig:phi-edi0)
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 200.0
-    output: {frame_every: 1000, series_every: 10, checkpoint_every: 10000}
+    output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 2880}
+    resources: {mem_mb: 8000, runtime: 480}
     structure_stride: 2
   shakers_rest:
     description: "tab:shakers row 4: phi = 5 %, 15 %, ..., 45 % at rest"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun
     N: [1024]
     phi: [0.05, 0.15, 0.25, 0.35, 0.45]
     cases: [{B2: 0.2}, {B2: -0.2}]
     shear_rate: [0]
     rest_seeds: [1, 2, 3]
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 200.0
-    output: {frame_every: 1000, series_every: 10, checkpoint_every: 10000}
+    output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 2880}
+    resources: {mem_mb: 8000, runtime: 480}
   abps:
     description: "tab:ABPs"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun
     N: [1024]
     phi: [0.1]
     cases:
@@ -59,33 +66,35 @@ scenes:
       - {B1: 0.1, tau_r: 45.0}     # l_p = 3
       - {B1: 0.1, tau_r: 150.0}    # l_p = 10
     shear_rate: *grid
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 600.0
-    output: {frame_every: 2000, series_every: 10, checkpoint_every: 10000}
+    output: {frame_every: 80, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 4320}
+    resources: {mem_mb: 8000, runtime: 1440}
     structure_stride: 2
   passive:
     description: "passive spheres for the Krieger-Dougherty fit (fig:visc b)"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun
     N: [1024]
     phi: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45]
     cases: [{}]
     shear_rate: [1]
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 100.0
-    output: {frame_every: 1000, series_every: 10, checkpoint_every: 10000}
+    output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 1440}
+    resources: {mem_mb: 8000, runtime: 240}
   size:
     description: "appendix fig:eta-N: N = 1024 to 8192 at phi = 0.1, gamma-dot = 1e-3"
-    model: none            # paper: fsd
+    model: fsd
+    integrator: heun
     N: [1024, 2048, 4096, 8192]
     phi: [0.1]
     cases: [{B2: 0.2}, {B2: -0.2}, {B1: 0.1, tau_r: 150.0}]
     shear_rate: [0.001]
-    dt: 1.0e-3
+    dt: 0.025
     t_end: 600.0
-    output: {frame_every: 5000, series_every: 10, checkpoint_every: 10000}
+    output: {frame_every: 200, series_every: 1, checkpoint_every: 400}
     threads: 16
     resources: {mem_mb: 32000, runtime: 10080}

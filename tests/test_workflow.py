@@ -309,8 +309,8 @@ def test_every_figure_draws_from_short_runs(tmp_path):
 
     raw = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     for scene in raw["scenes"].values():
-        scene["t_end"] = 0.4
-        scene["output"] = {"frame_every": 5, "series_every": 1, "checkpoint_every": 400}
+        scene["t_end"] = 1.0  # 40 steps of 0.025
+        scene["output"] = {"frame_every": 1, "series_every": 1, "checkpoint_every": 400}
     cfg = load_workflow_config(raw)
     root = tmp_path / "results"
     for name, (_r, rc) in expand_runs(cfg).items():
