@@ -1,19 +1,40 @@
-"""Benchmark of the FSD solve (issue 5): a report, not a timed test.
+"""Benchmark of the FSD solve (issues 5 and 9): a report, not a timed test.
 
 For shakers (B2 = 0.2) in shear (gamma-dot = 1) at several N and phi it reports
-the time per solve (operators built once, as in a time step), the GMRES
-iterations with and without the preconditioner, and the share of the far
-field, the near field and the preconditioner in the solve.
+the time per solve (operators built once, as in a time step), the time per
+step (building the far field, the near field and the preconditioner, plus the
+solve: ``step_s``), the GMRES iterations with and without the preconditioner
+(the latter for N <= 2048), the share of the far field, the near field and the
+preconditioner in the solve, and the peak memory.
+
+Each point runs in a fresh Python process (after a small warm-up solve that
+loads the numba kernels), which reports its peak resident set size
+(``resource.getrusage(RUSAGE_SELF).ru_maxrss``: it sees numba and FFTW memory,
+which tracemalloc does not): ``peak_rss_mb``, with ``base_rss_mb`` the peak
+before the measured point.  Once a point takes longer than ``--max-seconds``
+(or its memory, extrapolated linearly in N, would exceed ``--max-mb``), the
+larger N of that volume fraction are skipped.
+
+The exponents of ``solve_s`` and ``step_s`` in N, fitted by least squares on
+log-log axes from N = ``--fit-from`` (1024) to the largest N measured, are
+printed and written to ``solve_fit.csv`` next to the output.
 
     python bench/bench_solve.py [--N 128 1024 8192] [--phi 0.1 0.4] [--threads 2]
+        [--max-seconds 600] [--fit-from 1024]
 
-Writes results/bench/solve.csv and prints a table.
+Writes results/bench/solve.csv (rewritten after every point), solve_fit.csv and prints a table.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -71,36 +92,148 @@ def one_point(N, phi, tol, threads, seed=1, plain=True):
     return row
 
 
+COLUMNS = [
+    "N", "phi", "tol", "threads", "build_far_s", "build_near_s", "build_precond_s", "solve_s",
+    "step_s", "iterations", "far_share", "near_share", "precond_share", "iterations_plain",
+    "peak_rss_mb", "base_rss_mb", "point_s",
+]  # fmt: skip
+
+
+def _maxrss_mb() -> float:
+    """Peak resident set size of this process (ru_maxrss: kB on Linux, bytes on macOS)."""
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return rss / 2**20 if sys.platform == "darwin" else rss / 1024
+
+
+def child(args) -> None:
+    """One point in this (fresh) process; prints the row as a JSON line."""
+    numba.set_num_threads(args.threads)
+    one_point(32, args.phi[0], args.tol, args.threads, plain=False)  # load the kernels
+    base = _maxrss_mb()
+    row = one_point(args.N[0], args.phi[0], args.tol, args.threads, plain=not args.no_plain)
+    row.update(peak_rss_mb=_maxrss_mb(), base_rss_mb=base)
+    print("ROW " + json.dumps(row), flush=True)
+
+
+def run_point(N, phi, args):
+    """Run one point in a subprocess; (row or None, wall seconds, error text)."""
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--child", "--N", str(N)]
+    cmd += ["--phi", repr(phi), "--tol", repr(args.tol), "--threads", str(args.threads)]
+    if args.no_plain or N > 2048:
+        cmd.append("--no-plain")
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    rows = [ln[4:] for ln in p.stdout.splitlines() if ln.startswith("ROW ")]
+    if p.returncode != 0 or not rows:
+        return None, wall, f"exit {p.returncode}: {(p.stderr or p.stdout).strip()[-600:]}"
+    row = json.loads(rows[-1])
+    row["point_s"] = wall
+    return row, wall, ""
+
+
+def fit_exponents(rows, n_min):
+    """Least-squares slope of log t against log N, per phi, for solve_s and step_s."""
+    out = []
+    for phi in dict.fromkeys(r["phi"] for r in rows):
+        sel = sorted((r for r in rows if r["phi"] == phi and r["N"] >= n_min), key=lambda r: r["N"])
+        for q in ("solve_s", "step_s"):
+            fit = {"phi": phi, "quantity": q, "N_min": "", "N_max": "", "points": len(sel)}
+            fit.update(exponent=math.nan, prefactor=math.nan)
+            if len(sel) >= 2:
+                logn = np.log([r["N"] for r in sel])
+                slope, icpt = np.polyfit(logn, np.log([r[q] for r in sel]), 1)
+                fit.update(N_min=sel[0]["N"], N_max=sel[-1]["N"])
+                fit.update(exponent=float(slope), prefactor=float(np.exp(icpt)))
+            out.append(fit)
+    return out
+
+
+def _write(path, rows, fields):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+
+
+def _memory_mb() -> float:
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**20
+    except (ValueError, OSError, AttributeError):
+        return math.inf
+
+
 def main() -> None:
     root = Path(__file__).resolve().parents[1]
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--N", type=int, nargs="+", default=[128, 256, 512, 1024, 2048, 4096, 8192])
+    ap.add_argument(
+        "--N", type=int, nargs="+", default=[128, 256, 512, 1024, 2048, 4096, 8192, 16384]
+    )
     ap.add_argument("--phi", type=float, nargs="+", default=[0.1, 0.2, 0.3, 0.4])
     ap.add_argument("--tol", type=float, default=1e-3)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--no-plain", action="store_true", help="skip the unpreconditioned solve")
+    ap.add_argument(
+        "--max-seconds", type=float, default=600.0,
+        help="skip larger N (per phi) once one point took longer than this",
+    )  # fmt: skip
+    ap.add_argument(
+        "--max-mb", type=float, default=0.9 * _memory_mb(),
+        help="skip N whose peak memory, extrapolated linearly in N, would exceed this",
+    )  # fmt: skip
+    ap.add_argument("--fit-from", type=int, default=1024, help="smallest N of the exponent fit")
     ap.add_argument("--out", type=Path, default=root / "results" / "bench" / "solve.csv")
+    ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
-    numba.set_num_threads(args.threads)
+    if args.child:
+        child(args)
+        return
     rows = []
-    head = f"{'N':>6} {'phi':>5} {'step s':>8} {'solve s':>8} {'it':>4} {'it0':>5} far near prec"
+    stopped: dict[float, str] = {}
+    last: dict[float, dict] = {}
+    head = (
+        f"{'N':>6} {'phi':>5} {'step s':>8} {'solve s':>8} {'it':>4} {'it0':>5} far near prec"
+        f" {'peak MB':>8}"
+    )
     print(head)
-    for N in args.N:
+    for N in sorted(args.N):
         for phi in args.phi:
-            r = one_point(N, phi, args.tol, args.threads, plain=not args.no_plain and N <= 2048)
+            if phi in stopped:
+                print(f"{N:6d} {phi:5.2f} skipped: {stopped[phi]}", flush=True)
+                continue
+            prev = last.get(phi)
+            if prev is not None and prev["peak_rss_mb"] * N / prev["N"] > args.max_mb:
+                stopped[phi] = f"memory estimate > {args.max_mb:.0f} MB"
+                print(f"{N:6d} {phi:5.2f} skipped: {stopped[phi]}", flush=True)
+                continue
+            r, wall, err = run_point(N, phi, args)
+            if r is None:
+                stopped[phi] = f"N = {N} failed"
+                print(f"{N:6d} {phi:5.2f} FAILED ({wall:.0f} s) {err}", flush=True)
+                continue
             rows.append(r)
+            last[phi] = r
             print(
                 f"{N:6d} {phi:5.2f} {r['step_s']:8.3f} {r['solve_s']:8.3f} {r['iterations']:4d} "
                 f"{str(r['iterations_plain']):>5} {r['far_share']:.2f} {r['near_share']:.2f} "
-                f"{r['precond_share']:.2f}",
+                f"{r['precond_share']:.2f} {r['peak_rss_mb']:8.0f}",
                 flush=True,
             )
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    print(f"wrote {args.out}")
+            if wall > args.max_seconds:
+                stopped[phi] = f"N = {N} took {wall:.0f} s > --max-seconds {args.max_seconds:g}"
+            _write(args.out, rows, COLUMNS)
+    if not rows:
+        raise SystemExit("no point succeeded")
+    _write(args.out, rows, COLUMNS)
+    fits = fit_exponents(rows, args.fit_from)
+    fit_out = args.out.with_name("solve_fit.csv")
+    _write(fit_out, fits, list(fits[0]))
+    print(f"# exponents t ~ N^k by least squares on log-log axes, N >= {args.fit_from}:")
+    for f in fits:
+        k = "n/a (fewer than 2 points)" if f["points"] < 2 else f"{f['exponent']:.3f}"
+        print(f"#   phi = {f['phi']:g} {f['quantity']:>7}: N = {f['N_min']}..{f['N_max']} k = {k}")
+    print(f"wrote {args.out} and {fit_out}")
 
 
 if __name__ == "__main__":

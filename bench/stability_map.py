@@ -104,7 +104,7 @@ def one_run(args, phi, B2, gd, model, integrator, dt, tol, workdir):
     t0 = time.perf_counter()
     row = dict(outcome="stable", cause="", t_reached=args.t_end)
     try:
-        run(cfg, out, force=True, progress=False)
+        run(cfg, out, force=True, progress=False, threads=args.threads)
     except RunError as err:
         row.update(outcome=classify(err.cause), cause=err.cause[:160], t_reached=err.time)
     finally:
@@ -170,6 +170,12 @@ def main(argv=None):
         "--gap-fractions", default="0.25", help="adaptive.gap_fraction values (with each tol)"
     )
     ap.add_argument("--seed", type=int, default=3)
+    ap.add_argument(
+        "--threads",
+        type=int,
+        default=None,
+        help="numba and FFTW threads of each run (default: those of fsd.runs.driver.run)",
+    )
     ap.add_argument("--out", default="results/bench/stability")
     ap.add_argument(
         "--merge", nargs="+", default=None, help="only merge these CSV files into --out"

@@ -144,6 +144,18 @@ class Reduce(_Strict):
     groups: int = Field(8, ge=2, description="particle groups of the MSD jackknife")
 
 
+class Bench(_Strict):
+    """Settings of the benchmark rules (``workflow/rules/bench.smk``, target ``bench``).
+
+    The benchmarks are not part of ``all``: they are machine-specific and long.
+    By default the rules run the bench scripts at the issue's sizes;
+    ``quick: true`` (e.g. ``snakemake -j2 bench --config 'bench={quick: true}'``)
+    passes tiny sizes instead, a check of the rules and figures, not data.
+    """
+
+    quick: bool = Field(False, description="tiny sizes for the bench rules (a check, not data)")
+
+
 class WorkflowConfig(_Strict):
     """The whole workflow configuration."""
 
@@ -151,6 +163,7 @@ class WorkflowConfig(_Strict):
     scenes: Scenes
     figures: list[str] = Field(default_factory=lambda: list(FIGURES))
     reduce: Reduce = Reduce()
+    bench: Bench = Bench()
 
     @model_validator(mode="after")
     def _figures(self):
