@@ -1,7 +1,7 @@
 # CI configuration: the whole DAG (every figure) in a few minutes on 2 cores.
 # Tiny systems (N = 16) and short runs: the figures are checked for existing,
-# not for physics.  The model and integrator of the default config (fsd, heun
-# at dt = 0.025), so that CI runs the whole FSD path end to end.
+# not for physics.  The model and integrator of the default config (fsd,
+# adaptive heun at dt <= 0.025), so that CI runs the whole FSD path end to end.
 description: "CI: N = 16, t_end = 3, fsd"
 figures: [fig_snaps, fig_phi_edi0, fig_Pe_edi, fig_visc, fig_visc_phi10, fig_nsd, fig_pxpy,
           fig_ori, fig_map_ori, fig_gr, fig_adf_shear, fig_map_ori_r, fig_eta_N]
@@ -10,7 +10,8 @@ scenes:
   shakers:
     description: "pullers and pushers, B2 = +-0.2"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [16]
     phi: [0.1, 0.4]
     cases: [{B2: 0.2}, {B2: -0.2}]
@@ -24,7 +25,8 @@ scenes:
   abps:
     description: "ABPs, l_p = 3"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [16]
     phi: [0.1]
     cases: [{B1: 0.1, tau_r: 45.0}]
@@ -36,7 +38,8 @@ scenes:
   passive:
     description: "passive spheres for the Krieger-Dougherty fit"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [16]
     phi: [0.1, 0.3]
     cases: [{}]
@@ -48,7 +51,8 @@ scenes:
   size:
     description: "size dependence at a small shear rate"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [16, 32]
     phi: [0.1]
     cases: [{B2: 0.2}]

@@ -8,7 +8,15 @@
 #   t = 10 without failure in the stiffest cells of every scene: phi = 0.45 at
 #   rest (B2 = +-0.2), phi = 0.4 at gamma-dot = 3, ABPs (B1 = 0.1) at
 #   gamma-dot = 3, passive phi = 0.4; smallest gap -0.02 (the limit is -0.1);
-#   1.3-1.7 s per unit of simulated time (3.7 s at N = 512).
+#   1.3-1.7 s per unit of simulated time (3.7 s at N = 512).  But in a full
+#   default run one cell (phi = 0.4, B2 = -0.2, gamma-dot = 3) overlapped at
+#   t = 17.8 (gap -0.61) and stopped the workflow: a fixed step has no way back.
+# - So every scene uses the adaptive integrator as "heun at dt_max = 0.025 with
+#   a safety net": tolerance 0.1 leaves the error control all but off, and
+#   gap_fraction 1.0 only shortens a step in which a close pair would close its
+#   whole gap; a failed step is retried smaller.  On the cell that failed
+#   (t = 20): 1615 steps (heun: 800), no retries, smallest gap -0.015, 57 s.
+#   With tolerance 0.01 instead: 1916 steps, 310 retries, 72 s.
 # - The cheaper levels are not cheaper here: without lubrication the stiff
 #   repulsion (1/kappa = 0.01) needs the paper's dt = 0.001, and both `none`
 #   and `farfield` with heun at dt = 0.025 overlap particles beyond the limit
@@ -18,17 +26,18 @@
 # - Accuracy of heun at dt = 0.025 under fsd: within two standard errors of the
 #   euler dt = 0.001 reference for eta_r, Phi_int and <p_x p_y> in the
 #   reduced stability map (bench/stability_map.py, N = 64-128, short runs;
-#   issue 6), at 12.5x fewer solves.
+#   issue 6), at 12.5x fewer solves; the adaptive steps are never longer.
 # Run lengths are set by the 3-hour budget: t_end = 20 is 4 tau_a for B2 = 0.2
 # shakers (1 tau_a for B2 = 0.05, whose points are the least converged), 60 is
 # 0.4-4 tau_r for the ABPs.
-description: "default, reduced scale: N = 128 (size scene 128-512), fsd, heun dt = 0.025"
+description: "default, reduced scale: N = 128 (size scene 128-512), fsd, adaptive heun dt <= 0.025"
 reduce: {groups: 8}
 scenes:
   shakers:
     description: "tab:shakers, reduced: 4 phi, B2 = +-0.05 and +-0.2, 6 shear rates"
     model: fsd
-    integrator: heun       # the paper: euler at dt = 0.001; see the header
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{B2: 0.05}, {B2: -0.05}, {B2: 0.2}, {B2: -0.2}]
@@ -42,7 +51,8 @@ scenes:
   shakers_rest:
     description: "tab:shakers last row: extra phi without shear"
     model: fsd
-    integrator: heun       # the paper: euler at dt = 0.001; see the header
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
     phi: [0.05, 0.15, 0.25, 0.35, 0.45]
     cases: [{B2: 0.2}, {B2: -0.2}]
@@ -55,7 +65,8 @@ scenes:
   abps:
     description: "tab:ABPs: five persistence lengths at phi = 0.1"
     model: fsd
-    integrator: heun       # the paper: euler at dt = 0.001; see the header
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
     phi: [0.1]
     cases:
@@ -72,7 +83,8 @@ scenes:
   passive:
     description: "passive spheres (activity off) for the Krieger-Dougherty fit"
     model: fsd
-    integrator: heun       # the paper: euler at dt = 0.001; see the header
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{}]
@@ -84,7 +96,8 @@ scenes:
   size:
     description: "fig:eta-N: size dependence at a small shear rate"
     model: fsd
-    integrator: heun       # the paper: euler at dt = 0.001; see the header
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128, 256, 512]
     phi: [0.1]
     cases: [{B2: 0.2}, {B2: -0.2}, {B1: 0.1, tau_r: 150.0}]

@@ -3,13 +3,16 @@
 # Meant for a cluster:
 #   snakemake --workflow-profile profiles/slurm --configfile config/paper.yaml
 #
-# Model level and integrator: `fsd`, as in the paper, with heun at dt = 0.025.
+# Model level and integrator: `fsd`, as in the paper, with heun at dt <= 0.025
+# (the adaptive integrator with the settings of config/config.yaml, whose
+# header says why).
 # The paper integrates with euler at dt = 0.001; heun at 0.025 matched that
 # reference within two standard errors in the reduced stability map
 # (bench/stability_map.py, issue 6) at 12.5x fewer solves.  For the paper's own
-# scheme set `integrator: euler`, `dt: 1.0e-3`, multiply every `*_every` by 25
-# and every runtime by about 13.  Runtimes below: 0.8 s per solve at N = 1024
-# measured on 2 threads (bench/bench_solve.py), with a factor of two to spare.
+# scheme set `integrator: euler`, `dt: 1.0e-3`, drop `adaptive:`, multiply
+# every `*_every` by 25 and every runtime by about 6.  Runtimes below: 0.8 s per
+# solve at N = 1024 measured on 2 threads (bench/bench_solve.py), up to twice
+# heun's steps (the adaptive safety net), and a factor of two to spare.
 #
 # Shear-rate grid.  The tables give only "gamma-dot in [0, 3]".  Reconstruction:
 # 0 (the rest state every Phi_0, Pi_0 and D0 normalisation needs), then a 1-2-5
@@ -26,7 +29,8 @@ scenes:
   shakers:
     description: "tab:shakers rows 1-3"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{B2: 0.05}, {B2: -0.05}, {B2: 0.1}, {B2: -0.1}, {B2: 0.2}, {B2: -0.2}]
@@ -37,12 +41,13 @@ scenes:
     t_end: 200.0
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 480}
+    resources: {mem_mb: 8000, runtime: 960}
     structure_stride: 2
   shakers_rest:
     description: "tab:shakers row 4: phi = 5 %, 15 %, ..., 45 % at rest"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024]
     phi: [0.05, 0.15, 0.25, 0.35, 0.45]
     cases: [{B2: 0.2}, {B2: -0.2}]
@@ -52,11 +57,12 @@ scenes:
     t_end: 200.0
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 480}
+    resources: {mem_mb: 8000, runtime: 960}
   abps:
     description: "tab:ABPs"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024]
     phi: [0.1]
     cases:
@@ -70,12 +76,13 @@ scenes:
     t_end: 600.0
     output: {frame_every: 80, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 1440}
+    resources: {mem_mb: 8000, runtime: 2880}
     structure_stride: 2
   passive:
     description: "passive spheres for the Krieger-Dougherty fit (fig:visc b)"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024]
     phi: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45]
     cases: [{}]
@@ -84,11 +91,12 @@ scenes:
     t_end: 100.0
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 240}
+    resources: {mem_mb: 8000, runtime: 480}
   size:
     description: "appendix fig:eta-N: N = 1024 to 8192 at phi = 0.1, gamma-dot = 1e-3"
     model: fsd
-    integrator: heun
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024, 2048, 4096, 8192]
     phi: [0.1]
     cases: [{B2: 0.2}, {B2: -0.2}, {B1: 0.1, tau_r: 150.0}]

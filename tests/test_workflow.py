@@ -208,6 +208,25 @@ def test_bad_config_value_stops_before_any_job(wf, tmp_path, path, value, named)
     assert not (wf / "results").exists(), "no job may run with an invalid configuration"
 
 
+def test_scene_adaptive_settings_reach_every_run_and_are_checked():
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    scene = cfg["scenes"]["shakers"]
+    scene.update(integrator="adaptive", adaptive={"dt_max": 0.025, "tolerance": 0.01})
+    runs = expand_runs(load_workflow_config(cfg))
+    shaker_runs = [rc for name, (_r, rc) in runs.items() if name.startswith("shakers/")]
+    assert shaker_runs and all(
+        rc["adaptive"]["tolerance"] == 0.01 and rc["adaptive"]["dt_max"] == 0.025
+        for rc in shaker_runs
+    )
+    assert all("adaptive" not in rc for name, (_r, rc) in runs.items() if name.startswith("abps/"))
+    scene["adaptive"]["tolerance"] = -1.0
+    with pytest.raises(WorkflowConfigError, match="scenes.shakers.adaptive.tolerance"):
+        load_workflow_config(cfg)
+    scene.update(integrator="heun", adaptive={"tolerance": 0.01})
+    with pytest.raises(WorkflowConfigError, match="integrator is 'heun'"):
+        load_workflow_config(cfg)
+
+
 def test_figure_without_its_scene_is_an_error():
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     del cfg["scenes"]["size"]

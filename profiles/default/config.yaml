@@ -2,6 +2,9 @@
 cores: 2
 rerun-incomplete: true
 printshellcmds: true
+# the ILP scheduler cost the main process a third of a core on the default
+# config (~1000 jobs); greedy is enough for independent runs
+scheduler: greedy
 show-failed-logs: true
 default-resources:
   mem_mb: 2000

@@ -20,7 +20,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from .runs.config import ConfigError, validate
+from .runs.config import Adaptive, ConfigError, validate
 
 __all__ = [
     "WorkflowConfigError",
@@ -113,6 +113,9 @@ class Scene(_Strict):
     dt: float = Field(1e-3, gt=0, allow_inf_nan=False)
     t_end: float = Field(10.0, gt=0, allow_inf_nan=False)
     integrator: Literal["euler", "heun", "adaptive"] = "euler"
+    adaptive: Adaptive | None = Field(
+        None, description="step control of integrator: adaptive (run configuration defaults)"
+    )
     tolerance: float = Field(1e-3, gt=0, lt=1)
     repulsion: Repulsion = Repulsion()
     output: Output = Output()
@@ -126,6 +129,11 @@ class Scene(_Strict):
             vals = getattr(self, name)
             if len({number(v) for v in vals}) != len(vals):
                 raise ValueError(f"{name} has repeated values: {vals}")
+        if self.adaptive is not None and self.integrator != "adaptive":
+            raise ValueError(
+                f"adaptive settings are given but integrator is {self.integrator!r}: "
+                "set integrator: adaptive or remove them"
+            )
         for v in self.N:
             if v < 2:
                 raise ValueError(f"N = {v}: needs at least 2 particles")
@@ -285,7 +293,7 @@ def run_config(run: Run, scene: Scene) -> dict:
         "t_end": float(scene.t_end),
         "output": scene.output.model_dump(),
         "seed": int(run.seed),
-    }
+    } | ({"adaptive": scene.adaptive.model_dump()} if scene.adaptive is not None else {})
 
 
 def expand_runs(cfg: WorkflowConfig) -> dict[str, tuple[Run, dict]]:
