@@ -212,6 +212,8 @@ def test_scene_adaptive_settings_reach_every_run_and_are_checked():
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     scene = cfg["scenes"]["shakers"]
     scene.update(integrator="adaptive", adaptive={"dt_max": 0.025, "tolerance": 0.01})
+    cfg["scenes"]["abps"].update(integrator="heun")
+    cfg["scenes"]["abps"].pop("adaptive", None)
     runs = expand_runs(load_workflow_config(cfg))
     shaker_runs = [rc for name, (_r, rc) in runs.items() if name.startswith("shakers/")]
     assert shaker_runs and all(
