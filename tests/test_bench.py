@@ -13,13 +13,12 @@ import csv
 import importlib.util
 import math
 import os
-import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from workflow_helpers import copy_workflow, job_stats, run_snakemake
 
 from fsd.workflow_config import WorkflowConfigError, load_workflow_config
 
@@ -271,35 +270,9 @@ def test_figures_from_missing_or_empty_inputs(tmp_path):
 # -- the workflow rules ---------------------------------------------------------------
 
 
-def _copy(tmp_path: Path) -> Path:
-    dst = tmp_path / "wf"
-    dst.mkdir()
-    shutil.copy(REPO / "Snakefile", dst / "Snakefile")
-    for d in ("workflow", "config", "profiles", "bench"):
-        shutil.copytree(REPO / d, dst / d, ignore=shutil.ignore_patterns("__pycache__"))
-    return dst
-
-
-def _snakemake(cwd, *args):
-    return subprocess.run(
-        [sys.executable, "-m", "snakemake", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env=ENV,
-    )
-
-
-def _job_stats(text):
-    i = text.index("Job stats:")
-    counts = {}
-    for line in text[i:].splitlines()[3:]:
-        m = re.match(r"^(\S+)\s+(\d+)$", line.strip())
-        if not m:
-            break
-        counts[m.group(1)] = int(m.group(2))
-    return counts
+_copy = copy_workflow
+_snakemake = run_snakemake
+_job_stats = job_stats
 
 
 @pytest.fixture(scope="module")

@@ -14,13 +14,10 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
-import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 import yaml
+from workflow_helpers import REPO, copy_workflow, job_stats, run_snakemake
 
 from fsd.workflow_config import (
     FIGURES,
@@ -30,41 +27,12 @@ from fsd.workflow_config import (
     number,
 )
 
-REPO = Path(__file__).resolve().parents[1]
 CONFIGS = ("ci", "config", "paper")
 
 
-def _copy(tmp_path: Path) -> Path:
-    dst = tmp_path / "wf"
-    dst.mkdir()
-    shutil.copy(REPO / "Snakefile", dst / "Snakefile")
-    for d in ("workflow", "config", "profiles"):
-        shutil.copytree(REPO / d, dst / d, ignore=shutil.ignore_patterns("__pycache__"))
-    return dst
-
-
-def _snakemake(cwd: Path, *args, timeout=300) -> subprocess.CompletedProcess:
-    env = dict(os.environ, NUMBA_NUM_THREADS="1")
-    return subprocess.run(
-        [sys.executable, "-m", "snakemake", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-    )
-
-
-def _job_stats(text: str) -> dict[str, int]:
-    """The 'Job stats' table of a Snakemake dry run as {rule: count}."""
-    i = text.index("Job stats:")
-    counts = {}
-    for line in text[i:].splitlines()[3:]:
-        m = re.match(r"^(\S+)\s+(\d+)$", line.strip())
-        if not m:
-            break
-        counts[m.group(1)] = int(m.group(2))
-    return counts
+_copy = copy_workflow
+_snakemake = run_snakemake
+_job_stats = job_stats
 
 
 def _expected_runs(cfg: dict) -> int:
