@@ -86,3 +86,13 @@ def test_bad_choice_and_bad_yaml(tmp_path):
 def test_dt_beyond_t_end():
     with pytest.raises(ConfigError, match="exceeds t_end"):
         validate({"dt": 1.0, "t_end": 0.5})
+
+
+def test_balanced_orientations_need_n_divisible_by_8():
+    assert validate({"N": 64, "initial": {"orientations": "balanced"}}).initial.orientations == (
+        "balanced"
+    )
+    with pytest.raises(ConfigError, match="divisible by 8, got N = 60"):
+        validate({"N": 60, "initial": {"orientations": "balanced"}})
+    with pytest.raises(ConfigError, match="'initial.orientations'"):
+        validate({"initial": {"orientations": "isotropic"}})

@@ -125,6 +125,36 @@ def test_orientation_autocorrelation_decays_as_exp_minus_2_dr_t(tmp_path):
     assert abs(mean[-1] - expected[-1]) < 0.1 * expected[-1]  # the decay is really there
 
 
+@pytest.mark.parametrize("orientations", ["random", "balanced"])
+def test_shear_turns_the_orientation_moments_rigidly(tmp_path, orientations):
+    """Free draining: every p turns at Omega = -gd/2 e_z, so the shear-plane moments obey
+    Q_xy(t) = Q_xy(0) cos(gd t) - (Q_xx - Q_yy)(0)/2 sin(gd t) (analytic); a balanced
+    start has Q_xy = Q_xx - Q_yy = 0 and keeps them zero."""
+    gd = 1.0
+    cfg = _cfg(
+        N=64,
+        phi=0.05,
+        squirmer={"B2": 0.2},
+        shear_rate=gd,
+        t_end=2.0,
+        dt=1e-2,
+        output={"frame_every": 20},
+        initial={"orientations": orientations},
+    )
+    out = run(cfg, tmp_path / "o.nc")
+    with open_trajectory(out) as ds:
+        p = ds.orientation.values
+        t = ds.time.values
+    Q = np.einsum("fni,fnj->fij", p, p) / p.shape[1]
+    xy0, d0 = Q[0, 0, 1], Q[0, 0, 0] - Q[0, 1, 1]
+    expected = xy0 * np.cos(gd * t) - 0.5 * d0 * np.sin(gd * t)
+    assert np.allclose(Q[:, 0, 1], expected, atol=1e-10)
+    if orientations == "balanced":
+        assert np.abs(Q[:, 0, 1]).max() < 1e-14
+    else:  # the random start does move, so the comparison above is not empty
+        assert np.ptp(Q[:, 0, 1]) > 1e-3
+
+
 def test_passive_free_draining_viscosity_is_einstein_plus_xF(tmp_path):
     phi, gd = 0.3, 1.0
     out = run(

@@ -127,6 +127,36 @@ def test_orientations_uniform_on_sphere():
         assert stats.kstest(p[:, k], stats.uniform(-1, 2).cdf).pvalue > 1e-3
 
 
+def test_balanced_orientations_have_exact_zero_moments():
+    N = 1024
+    _, p, _ = random_packing(N, 0.05, seed=3, orientations="balanced")
+    assert p.shape == (N, 3)
+    assert np.allclose(np.linalg.norm(p, axis=1), 1.0, atol=1e-14)
+    Q = p.T @ p / N
+    # exactly: no polar order, no off-diagonal second moment, p_x^2 and p_y^2 alike
+    assert np.abs(p.mean(axis=0)).max() < 1e-15
+    assert abs(Q[0, 1]) < 1e-15 and abs(Q[0, 2]) < 1e-15 and abs(Q[1, 2]) < 1e-15
+    assert abs(Q[0, 0] - Q[1, 1]) < 1e-15
+    # only <p_z^2> is left to chance: 1/3 within the sampling error of N/8 draws
+    assert abs(Q[2, 2] - 1 / 3) < 5 * math.sqrt(4 / 45 / (N // 8))
+    # the set members are uniform on the sphere, like the random draw
+    for k in range(3):
+        assert stats.kstest(p[:, k], stats.uniform(-1, 2).cdf).pvalue > 1e-3
+    # the random draw of the same size does have a nonzero <p_x p_y> (so the check can fail)
+    _, q, _ = random_packing(N, 0.05, seed=3)
+    assert abs((q.T @ q / N)[0, 1]) > 1e-6
+
+
+def test_balanced_orientations_input_checks():
+    with pytest.raises(ValueError, match="divisible by 8"):
+        random_packing(12, 0.1, seed=1, orientations="balanced")
+    with pytest.raises(ValueError, match="orientations must be one of"):
+        random_packing(16, 0.1, seed=1, orientations="isotropic")
+    a = random_packing(16, 0.1, seed=5, orientations="balanced")
+    b = random_packing(16, 0.1, seed=5, orientations="balanced")
+    assert all(np.array_equal(u, v) for u, v in zip(a[:2], b[:2]))
+
+
 def test_q6_reference_lattices():
     """The Q6 checker reproduces Steinhardt et al. (1983), Table I: fcc 0.575, sc 0.354."""
     n = 4

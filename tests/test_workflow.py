@@ -197,6 +197,20 @@ def test_scene_adaptive_settings_reach_every_run_and_are_checked():
         load_workflow_config(cfg)
 
 
+def test_scene_orientations_reach_every_run_and_are_checked():
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    cfg["scenes"]["shakers"]["orientations"] = "balanced"
+    cfg["scenes"]["abps"]["orientations"] = "random"
+    runs = expand_runs(load_workflow_config(cfg))
+    for name, (_r, rc) in runs.items():
+        want = "balanced" if name.startswith("shakers/") else "random"
+        if name.split("/")[0] in ("shakers", "abps"):
+            assert rc["initial"]["orientations"] == want, name
+    cfg["scenes"]["shakers"]["N"] = [60]
+    with pytest.raises(WorkflowConfigError, match="divisible by 8, got N = 60"):
+        expand_runs(load_workflow_config(cfg))
+
+
 def test_figure_without_its_scene_is_an_error():
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     del cfg["scenes"]["size"]

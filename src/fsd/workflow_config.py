@@ -117,6 +117,9 @@ class Scene(_Strict):
         None, description="step control of integrator: adaptive (run configuration defaults)"
     )
     tolerance: float = Field(1e-3, gt=0, lt=1)
+    orientations: Literal["random", "balanced"] = Field(
+        "random", description="initial orientations (fsd.runs.packing; balanced: N % 8 == 0)"
+    )
     repulsion: Repulsion = Repulsion()
     output: Output = Output()
     threads: int = Field(1, ge=1, le=256, description="threads per simulate job")
@@ -292,6 +295,7 @@ def run_config(run: Run, scene: Scene) -> dict:
         "dt": float(scene.dt),
         "t_end": float(scene.t_end),
         "output": scene.output.model_dump(),
+        "initial": {"orientations": scene.orientations},
         "seed": int(run.seed),
     } | ({"adaptive": scene.adaptive.model_dump()} if scene.adaptive is not None else {})
 

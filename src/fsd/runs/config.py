@@ -111,6 +111,11 @@ class Initial(_Strict):
     """Initial configuration: a random packing (``fsd.runs.packing``)."""
 
     min_gap: float = Field(0.02, ge=0, le=1.0, allow_inf_nan=False, description="surface gap")
+    orientations: Literal["random", "balanced"] = Field(
+        "random",
+        description="random: independent uniform; balanced: sets of eight with zero "
+        "<p>, <p_x p_y> and <p_x^2> - <p_y^2> (N divisible by 8)",
+    )
 
 
 class RunConfig(_Strict):
@@ -143,6 +148,10 @@ class RunConfig(_Strict):
     def _consistent(self):
         if self.dt > self.t_end:
             raise ValueError(f"dt = {self.dt} exceeds t_end = {self.t_end}")
+        if self.initial.orientations == "balanced" and self.N % 8:
+            raise ValueError(
+                f"initial.orientations = 'balanced' needs N divisible by 8, got N = {self.N}"
+            )
         a = self.adaptive
         if self.integrator == "adaptive" and not a.dt_min <= self.dt <= a.dt_max:
             raise ValueError(
@@ -185,6 +194,7 @@ class RunConfig(_Strict):
             "series_every": self.output.series_every,
             "checkpoint_every": self.output.checkpoint_every,
             "initial_min_gap": self.initial.min_gap,
+            "initial_orientations": self.initial.orientations,
             "max_overlap": self.max_overlap,
             "seed": self.seed,
         }
@@ -260,7 +270,8 @@ def _format(err: ValidationError, source: str) -> str:
             msg += f" (known keys here: {', '.join(parent.model_fields)})"
         else:
             hint = _describe(RunConfig, loc)
-            msg = f"field '{field}' = {value!r}: {e['msg'].lower()}"
+            text = e["msg"]  # pydantic's "Value error, ..." -> "value error, ..."; keep N, B2
+            msg = f"field '{field}' = {value!r}: {text[:1].lower()}{text[1:]}"
             if hint:
                 msg += f" ({hint})"
         lines.append(msg)

@@ -525,7 +525,10 @@ class _Runner:
         from .packing import random_packing
 
         cfg = self.cfg
-        x, p, box = random_packing(cfg.N, cfg.phi, seed=cfg.seed, min_gap=cfg.initial.min_gap)
+        ini = cfg.initial
+        x, p, box = random_packing(
+            cfg.N, cfg.phi, seed=cfg.seed, min_gap=ini.min_gap, orientations=ini.orientations
+        )
         rng = np.random.default_rng([cfg.seed, 2])
         state = State(0, box.wrap(x), x.copy(), p, box.tilt, rng, 0.0, 0, True, cfg.dt, cfg.dt)
         return state, box

@@ -16,7 +16,18 @@ neighbours within a gap of 0.02 against 0.5 from the Carnahan–Starling
 contact value g(2) = (1 − φ/2)/(1 − φ)³).
 
 Orientations are normalised Gaussian vectors, uniform on the unit sphere
-(Muller, Comm. ACM 2, 19 (1959)).
+(Muller, Comm. ACM 2, 19 (1959)).  With ``orientations="balanced"`` they come
+in sets of eight: one uniform random p, its turns by 90°, 180° and 270° about
+the vorticity axis z, and the negatives of those four.  Each set has zero
+mean, zero ⟨p_x p_y⟩, ⟨p_x p_z⟩, ⟨p_y p_z⟩ and ⟨p_x²⟩ = ⟨p_y²⟩, so the
+suspension starts with exactly no polar order and no shear-plane nematic
+order (only ⟨p_z²⟩ − 1/3 is left to chance).  A rigid rotation about z (the
+imposed vorticity) keeps these moments zero, so any ⟨p_x p_y⟩ that appears
+later comes from the interactions, not from the initial draw; with N = 128
+random orientations the draw alone gives |⟨p_x p_y⟩| ~ 0.02, which a weak
+shear turns only slowly.  The sets are a variance reduction (antithetic
+variates, e.g. Glasserman, *Monte Carlo Methods in Financial Engineering*,
+2003, §4.2): each member is still uniform on the sphere.
 """
 
 from __future__ import annotations
@@ -37,10 +48,40 @@ _MAX_MOVE = 0.1  # cap on a single FIRE displacement
 _DT0 = 0.1  # FIRE time steps, unit mass and unit spring constant
 _DT_MAX = 0.5
 _RESTART_SWEEPS = 2_000  # restart a quench not converged after this many FIRE steps
+ORIENTATIONS = ("random", "balanced")
+BALANCED_SET = 8  # members of one balanced orientation set
 
 
 def _sphere_volume_fraction(N: int, box: Box, radius: float = 1.0) -> float:
     return N * 4.0 * math.pi / 3.0 * radius**3 / box.volume
+
+
+def _unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
+    p = rng.standard_normal((n, 3))
+    norm = np.linalg.norm(p, axis=1)
+    while np.any(norm == 0.0):  # probability zero; keeps the unit norm guaranteed
+        bad = norm == 0.0
+        p[bad] = rng.standard_normal((int(bad.sum()), 3))
+        norm = np.linalg.norm(p, axis=1)
+    return p / norm[:, None]
+
+
+def balanced_orientations(seeds: np.ndarray) -> np.ndarray:
+    """Sets of eight unit vectors from (n, 3) unit vectors: turns about z and negatives.
+
+    Row 8k + m is set k's member m: m = 0..3 are ``seeds[k]`` turned by m·90°
+    about z, m = 4..7 their negatives.
+    """
+    q = np.asarray(seeds, dtype=np.float64)
+    px, py, pz = q[:, 0], q[:, 1], q[:, 2]
+    turns = [
+        np.stack([px, py, pz], axis=1),
+        np.stack([-py, px, pz], axis=1),
+        np.stack([-px, -py, pz], axis=1),
+        np.stack([py, -px, pz], axis=1),
+    ]
+    four = np.stack(turns, axis=1)  # (n, 4, 3)
+    return np.concatenate([four, -four], axis=1).reshape(-1, 3)
 
 
 def _validate(N, phi, seed, min_gap, box, max_sweeps):
@@ -97,6 +138,7 @@ def random_packing(
     min_gap: float = 0.0,
     box: Box | None = None,
     max_sweeps: int = 20_000,
+    orientations: str = "random",
     progress: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, Box]:
     """positions (N,3) wrapped into the box, orientations (N,3) unit vectors, box.
@@ -105,21 +147,29 @@ def random_packing(
     to ``Box.cubic(N, phi)``; a given box must hold N unit spheres at ``phi``.
     ``max_sweeps`` bounds the total FIRE steps (each moves every particle
     once; a quench typically needs 100–200); a quench still overlapping after
-    2000 restarts from new random centres.  RuntimeError if the packing is not
+    2000 restarts from new random centres.  ``orientations`` is "random"
+    (independent, uniform) or "balanced" (sets of eight, module docstring;
+    N must be a multiple of 8).  RuntimeError if the packing is not
     overlap-free within the budget.  The same seed
     gives bitwise identical output.
     """
     N, phi, min_gap, box = _validate(N, phi, seed, min_gap, box, max_sweeps)
+    if orientations not in ORIENTATIONS:
+        raise ValueError(
+            f"random_packing: orientations must be one of {ORIENTATIONS}, got {orientations!r}"
+        )
+    if orientations == "balanced" and N % BALANCED_SET:
+        raise ValueError(
+            f"random_packing: orientations='balanced' needs N divisible by {BALANCED_SET}, "
+            f"got N = {N}"
+        )
     rng = np.random.default_rng(seed)
     H = box.lattice
     x = box.wrap(rng.random((N, 3)) @ H.T)
-    p = rng.standard_normal((N, 3))
-    norm = np.linalg.norm(p, axis=1)
-    while np.any(norm == 0.0):  # probability zero; keeps the unit norm guaranteed
-        bad = norm == 0.0
-        p[bad] = rng.standard_normal((int(bad.sum()), 3))
-        norm = np.linalg.norm(p, axis=1)
-    p /= norm[:, None]
+    if orientations == "random":
+        p = _unit_vectors(rng, N)
+    else:
+        p = balanced_orientations(_unit_vectors(rng, N // BALANCED_SET))
 
     diam = 2.0 + min_gap
     quench = diam * (1.0 + _INFLATE)
