@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 
@@ -108,3 +109,26 @@ def test_passive_rest_run_gives_nan_not_errors(rng):
     assert not np.isfinite(row["Phi_over_Phi0"])
     assert row["N1_over_Pi0"] == pytest.approx(-0.2, rel=0.02)
     assert row["kind"] == "passive"
+
+
+def test_average_seeds_uses_the_spread_across_seeds():
+    from fsd.analysis.tables import average_seeds
+
+    base = dict(N=64, phi=0.2, B1=0.0, B2=0.2, tau_r=np.inf, model="fsd", kind="shaker")
+    wide = pd.DataFrame(
+        [
+            base | dict(shear_rate=0.1, seed=1, pxpy=1.0, pxpy_err=0.1, eta_r=2.0, eta_r_err=0.5),
+            base | dict(shear_rate=0.1, seed=2, pxpy=3.0, pxpy_err=0.1, eta_r=2.2, eta_r_err=0.5),
+            base | dict(shear_rate=1.0, seed=1, pxpy=5.0, pxpy_err=0.2, eta_r=1.5, eta_r_err=0.1),
+        ]
+    )
+    out = average_seeds(wide).sort_values("shear_rate").reset_index(drop=True)
+    assert len(out) == 2 and list(out["seeds"]) == [2, 1]
+    # mean of the two seeds; the spread across seeds (std/sqrt(2) = 1) beats sqrt(0.02)/2
+    assert out.loc[0, "pxpy"] == pytest.approx(2.0)
+    assert out.loc[0, "pxpy_err"] == pytest.approx(1.0)
+    # seeds that agree: the time-block errors, combined as for a mean, dominate
+    assert out.loc[0, "eta_r"] == pytest.approx(2.1)
+    assert out.loc[0, "eta_r_err"] == pytest.approx(np.sqrt(0.5) / 2)
+    # a single seed is left as it was
+    assert (out.loc[1, "pxpy"], out.loc[1, "pxpy_err"]) == (5.0, 0.2)

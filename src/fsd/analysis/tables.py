@@ -37,6 +37,7 @@ __all__ = [
     "merge_tables",
     "wide_table",
     "add_rest_normalisation",
+    "average_seeds",
 ]
 
 #: Columns that identify a run in every table.
@@ -276,3 +277,40 @@ def add_rest_normalisation(wide: pd.DataFrame) -> pd.DataFrame:
         merged.loc[shaker, "Pe"] = pe[shaker]
         merged.loc[shaker, "Pe_err"] = pe_err[shaker]
     return merged
+
+
+def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
+    """One row per parameter point: the runs that differ only in ``seed`` averaged.
+
+    Every ``q`` with a ``q_err`` column becomes the mean over the seeds; its
+    error is the larger of the standard error across seeds (which sees the
+    spread of initial conditions that one run's time blocks cannot) and the
+    time-block errors combined as for a mean of independent runs,
+    sqrt(Σ σ²)/n.  With one seed the row is unchanged.  A column ``seeds`` gives
+    the number of runs averaged; ``seed`` is the smallest of them.
+    """
+    if wide.empty or "seed" not in wide.columns:
+        return wide.assign(seeds=1) if not wide.empty else wide
+    keys = [k for k in (*RUN_KEYS, "kind") if k in wide.columns and k != "seed"]
+    quantities = [
+        c for c in wide.columns if f"{c}_err" in wide.columns and c not in keys and c != "seed"
+    ]
+    rows = []
+    for _, g in wide.groupby(keys, dropna=False, sort=False):
+        row = g.iloc[0].copy()
+        row["seed"] = g["seed"].min()
+        row["seeds"] = len(g)
+        if len(g) > 1:
+            for q in quantities:
+                v = g[q].to_numpy(dtype=float)
+                e = g[f"{q}_err"].to_numpy(dtype=float)
+                ok = np.isfinite(v)
+                n = int(ok.sum())
+                if n == 0:
+                    row[q], row[f"{q}_err"] = np.nan, np.nan
+                    continue
+                within = math.sqrt(np.nansum(e[ok] ** 2)) / n
+                across = float(np.std(v[ok], ddof=1)) / math.sqrt(n) if n > 1 else 0.0
+                row[q], row[f"{q}_err"] = float(v[ok].mean()), max(within, across)
+        rows.append(row)
+    return pd.DataFrame(rows).reset_index(drop=True)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ..tables import average_seeds
 from . import _style as S
 from .data import load_scalars
 
@@ -13,14 +14,22 @@ def table(scalars) -> pd.DataFrame:
     return load_scalars(scalars)
 
 
+def _kind(df, kind, sheared) -> pd.DataFrame:
+    """Rows of one kind; sheared: γ̇ > 0 with seeds averaged (errors across seeds)."""
+    d = df[df["kind"] == kind] if len(df) else df
+    return average_seeds(d[d["shear_rate"] > 0]) if sheared and len(d) else d
+
+
 def shakers(df, sheared=True) -> pd.DataFrame:
-    d = df[df["kind"] == "shaker"] if len(df) else df
-    return d[d["shear_rate"] > 0] if sheared and len(d) else d
+    return _kind(df, "shaker", sheared)
 
 
 def abps(df, sheared=True) -> pd.DataFrame:
-    d = df[df["kind"] == "abp"] if len(df) else df
-    return d[d["shear_rate"] > 0] if sheared and len(d) else d
+    return _kind(df, "abp", sheared)
+
+
+def passive(df) -> pd.DataFrame:
+    return _kind(df, "passive", True)
 
 
 def col(df, name):

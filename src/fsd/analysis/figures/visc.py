@@ -27,7 +27,7 @@ def fig_visc(scalars, pdf=None, png=None):
     sh = G.shakers(df)
     phis = np.linspace(0.0, 0.5, 101)
     b.plot(phis, einstein(phis), color="0.5", lw=0.6, ls=":", label="Einstein")
-    pas = df[(df["kind"] == "passive") & (df["shear_rate"] > 0)] if len(df) else df
+    pas = G.passive(df)
     phi_m = None
     if len(pas):
         m = pas.groupby("phi").agg(v=("eta_r", "mean"), e=("eta_r_err", "mean"))
