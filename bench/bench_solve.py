@@ -133,18 +133,22 @@ def run_point(N, phi, args):
 
 
 def fit_exponents(rows, n_min):
-    """Least-squares slope of log t against log N, per phi, for solve_s and step_s."""
+    """Exponents of solve_s and step_s against N, per phi (``figures.fit_exponent``)."""
+    # imported here, not at the top: the per-N subprocesses must not load matplotlib
+    # (it would count in their peak memory)
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from figures import fit_exponent
+
     out = []
     for phi in dict.fromkeys(r["phi"] for r in rows):
-        sel = sorted((r for r in rows if r["phi"] == phi and r["N"] >= n_min), key=lambda r: r["N"])
+        sel = [r for r in rows if r["phi"] == phi]
+        N = [r["N"] for r in sel]
         for q in ("solve_s", "step_s"):
-            fit = {"phi": phi, "quantity": q, "N_min": "", "N_max": "", "points": len(sel)}
-            fit.update(exponent=math.nan, prefactor=math.nan)
-            if len(sel) >= 2:
-                logn = np.log([r["N"] for r in sel])
-                slope, icpt = np.polyfit(logn, np.log([r[q] for r in sel]), 1)
-                fit.update(N_min=sel[0]["N"], N_max=sel[-1]["N"])
-                fit.update(exponent=float(slope), prefactor=float(np.exp(icpt)))
+            k, c, lo, hi = fit_exponent(N, [r[q] for r in sel], n_min)
+            fit = {"phi": phi, "quantity": q, "N_min": "", "N_max": "", "points": 0}
+            fit.update(exponent=k, prefactor=c)
+            if math.isfinite(k):
+                fit.update(N_min=int(lo), N_max=int(hi), points=sum(lo <= n <= hi for n in N))
             out.append(fit)
     return out
 
@@ -231,7 +235,7 @@ def main() -> None:
     _write(fit_out, fits, list(fits[0]))
     print(f"# exponents t ~ N^k by least squares on log-log axes, N >= {args.fit_from}:")
     for f in fits:
-        k = "n/a (fewer than 2 points)" if f["points"] < 2 else f"{f['exponent']:.3f}"
+        k = "n/a (fewer than 2 sizes)" if f["points"] < 2 else f"{f['exponent']:.3f}"
         print(f"#   phi = {f['phi']:g} {f['quantity']:>7}: N = {f['N_min']}..{f['N_max']} k = {k}")
     print(f"wrote {args.out} and {fit_out}")
 

@@ -82,19 +82,22 @@ def pareto_front(cost, error) -> np.ndarray:
 
 
 def fit_exponent(N, t, n_min=1024):
-    """(k, N_lo, N_hi) of t ~ N^k by least squares on log-log axes over N ≥ n_min.
+    """(k, c, N_lo, N_hi) of t ≈ c N^k, least squares on log-log axes over N ≥ n_min.
 
-    With fewer than two such points, all points are used; (nan, …) below two points.
+    The one exponent fit of the benchmarks (``bench_solve.py`` writes it to
+    ``solve_fit.csv``, ``fig_scaling`` puts it in the legend).  With fewer than
+    two distinct N ≥ n_min, all points are used (N_lo, N_hi say which); below
+    two distinct N at all, every entry is nan.
     """
     N, t = np.asarray(N, float), np.asarray(t, float)
     ok = np.isfinite(N) & np.isfinite(t) & (N > 0) & (t > 0)
     sel = ok & (N >= n_min)
-    if np.count_nonzero(sel) < 2:
+    if np.unique(N[sel]).size < 2:
         sel = ok
-    if np.count_nonzero(sel) < 2 or np.unique(N[sel]).size < 2:
-        return math.nan, math.nan, math.nan
-    k = np.polyfit(np.log(N[sel]), np.log(t[sel]), 1)[0]
-    return float(k), float(N[sel].min()), float(N[sel].max())
+    if np.unique(N[sel]).size < 2:
+        return math.nan, math.nan, math.nan, math.nan
+    k, icpt = np.polyfit(np.log(N[sel]), np.log(t[sel]), 1)
+    return float(k), float(np.exp(icpt)), float(N[sel].min()), float(N[sel].max())
 
 
 def read_csv(path) -> pd.DataFrame:
@@ -402,7 +405,7 @@ def fig_scaling(solve_csv, *, pdf=None, png=None, fit_from=1024):
     for phi, g in df.groupby("phi"):
         N = _num(g, "N")
         for q, m, ls, name in (("solve_s", "o", "-", "solve"), ("step_s", "s", "--", "step")):
-            k, lo, hi = fit_exponent(N, _num(g, q), fit_from)
+            k, _, lo, hi = fit_exponent(N, _num(g, q), fit_from)
             lab = rf"$\phi={phi:g}$ {name}"
             if np.isfinite(k):
                 lab += rf", $N^{{{k:.2f}}}$ ($N={lo:.0f}$–${hi:.0f}$)"

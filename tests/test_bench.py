@@ -219,6 +219,21 @@ def test_solve_needs_more_iterations_at_a_tighter_tolerance(solve_runs):
 # -- pareto_front ---------------------------------------------------------------------
 
 
+def test_fit_exponent_recovers_a_power_law():
+    N = [256, 512, 1024, 2048, 4096, 8192]
+    t = [0.003 * n**1.2 for n in N]
+    k, c, lo, hi = figures.fit_exponent(N, t, 1024)
+    assert k == pytest.approx(1.2, rel=1e-12) and c == pytest.approx(0.003, rel=1e-10)
+    assert (lo, hi) == (1024, 8192)
+    # a kink below n_min does not enter the fit
+    t2 = [10.0, 10.0] + t[2:]
+    assert figures.fit_exponent(N, t2, 1024)[0] == pytest.approx(1.2, rel=1e-12)
+    assert figures.fit_exponent(N, t2, 1)[0] < 1.0
+    # fewer than two sizes >= n_min: all points; fewer than two sizes at all: nan
+    assert figures.fit_exponent(N[:3], t[:3], 1024)[2:] == (256, 1024)
+    assert all(math.isnan(v) for v in figures.fit_exponent([64, 64], [1.0, 2.0], 1))
+
+
 def test_pareto_front_excludes_dominated_points():
     cost = [1.0, 2.0, 3.0, 4.0]
     err = [5.0, 3.0, 4.0, 1.0]  # (3, 4) is dominated by (2, 3)

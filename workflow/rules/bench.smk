@@ -59,6 +59,7 @@ rule bench_solve:
     """Scaling of the FSD solve with N: time per solve and step, stages, peak memory."""
     input:
         script="bench/bench_solve.py",
+        fit="bench/figures.py",  # its fit_exponent writes solve_fit.csv
     output:
         csv="results/bench/solve.csv",
         fit="results/bench/solve_fit.csv",
