@@ -10,6 +10,7 @@ scenes:
   shakers:
     description: "pullers and pushers, B2 = +-0.2"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [16]
@@ -25,6 +26,7 @@ scenes:
   abps:
     description: "ABPs, l_p = 3"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [16]
@@ -38,6 +40,7 @@ scenes:
   passive:
     description: "passive spheres for the Krieger-Dougherty fit"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [16]
@@ -51,6 +54,7 @@ scenes:
   size:
     description: "size dependence at a small shear rate"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [16, 32]

@@ -30,19 +30,44 @@
 # Run lengths are set by the 3-hour budget: t_end = 20 is 4 tau_a for B2 = 0.2
 # shakers (1 tau_a for B2 = 0.05, whose points are the least converged), 60 is
 # 0.4-4 tau_r for the ABPs.
-description: "default, reduced scale: N = 128 (size scene 128-512), fsd, adaptive heun dt <= 0.025"
+#
+# Initial orientations and seeds (measured 2026-12-15, N = 128, phi = 0.2,
+# B2 = +-0.2, t_end = 20-200):
+# - `orientations: balanced` (fsd.runs.packing): independent random
+#   orientations give N = 128 an initial <p_x p_y> of order 0.02 (seed 1:
+#   +0.031), which a weak shear hardly turns; with one seed per point it showed
+#   up as the same <p_x p_y> ~ +0.03 for pullers and pushers at gamma-dot <= 0.1
+#   and, through (3 B2/gamma-dot) <p_x p_y> phi, as pullers "shear-thinning"
+#   and pushers "shear-thickening".  Balanced sets start at exactly 0.
+# - Even so <p_x p_y> does not stay 0: shaker interactions turn the
+#   orientations (at rest <p(t).p(0)> = 0.93 at t = 20, 0.5 at t = 100, 0.25 at
+#   t = 200) and <p_x p_y> wanders to +-0.02-0.04 (seed 1: +0.019 for pullers,
+#   -0.027 for pushers at t = 10-20; seed 2: -0.011 and +0.004), about the
+#   sqrt(1/(15 N)) = 0.023 of N independent directions.  At rest pushers are
+#   pullers run backwards in time, so one seed gives pullers and pushers
+#   opposite signs by itself.  Hence two seeds per sheared point, averaged with
+#   an error that includes the spread across seeds.
+# - The shear response of <p_x p_y> within these runs is small: the sheared
+#   run minus the rest run of the same seed (same initial state) is below 0.003
+#   up to t = 50 at gamma-dot = 0.001-0.03; later the two decorrelate.  So the
+#   sign of <p_x p_y> at 1 < Pe < 10 (paper fig:pxpy) is NOT resolved at this
+#   scale: a +-0.003 error at N = 128 needs about 2 x 100 x (0.023/0.003)^2 =
+#   12,000 time units per point (about 5 CPU-hours).  gamma-dot = 0.001 and
+#   0.003 put points at Pe ~ 1-4 for B2 = +-0.2 (D0 ~ 8e-4).
+description: "default, reduced scale: N = 128 (size scene 128-512), fsd, adaptive heun dt <= 0.025, balanced orientations"
 reduce: {groups: 8}
 scenes:
   shakers:
-    description: "tab:shakers, reduced: 4 phi, B2 = +-0.05 and +-0.2, 6 shear rates"
+    description: "tab:shakers, reduced: 4 phi, B2 = +-0.05 and +-0.2, 8 shear rates, 2 seeds"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{B2: 0.05}, {B2: -0.05}, {B2: 0.2}, {B2: -0.2}]
-    shear_rate: [0, 0.01, 0.1, 0.3, 1, 3]
-    seeds: [1]
+    shear_rate: [0, 0.001, 0.003, 0.01, 0.1, 0.3, 1, 3]
+    seeds: [1, 2]          # averaged per point, error across seeds (header)
     rest_seeds: [1, 2, 3]  # three initial conditions at rest (fig:phi-edi0)
     dt: 0.025
     t_end: 20.0
@@ -51,6 +76,7 @@ scenes:
   shakers_rest:
     description: "tab:shakers last row: extra phi without shear"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
@@ -65,6 +91,7 @@ scenes:
   abps:
     description: "tab:ABPs: five persistence lengths at phi = 0.1"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
@@ -83,6 +110,7 @@ scenes:
   passive:
     description: "passive spheres (activity off) for the Krieger-Dougherty fit"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
@@ -96,6 +124,7 @@ scenes:
   size:
     description: "fig:eta-N: size dependence at a small shear rate"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128, 256, 512]

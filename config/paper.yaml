@@ -23,12 +23,20 @@
 # Run lengths are not given in the paper; they are our choice: shakers
 # t_end = 200 (10 tau_a for the slowest, B2 = 0.05, tau_a = 20), ABPs 600 (4 tau_r
 # for the slowest, tau_r = 150).  Resources are per simulate job.
+#
+# Initial orientations: balanced sets of eight (zero initial <p>, <p_x p_y>;
+# config/config.yaml's header has the measurements).  The spread of
+# <p_x p_y> between initial conditions is about 0.023 sqrt(128/N), with a
+# correlation time near 100 at phi = 0.2: one N = 1024, t_end = 200 run
+# resolves <p_x p_y> to about +-0.008.  Add seeds (`seeds: [1, 2, 3, 4]`) or
+# run longer where fig:pxpy needs less.
 description: "paper scale: N = 1024 (size scene to 8192), tab:shakers and tab:ABPs"
 reduce: {groups: 16}
 scenes:
   shakers:
     description: "tab:shakers rows 1-3"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024]
@@ -46,6 +54,7 @@ scenes:
   shakers_rest:
     description: "tab:shakers row 4: phi = 5 %, 15 %, ..., 45 % at rest"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024]
@@ -61,6 +70,7 @@ scenes:
   abps:
     description: "tab:ABPs"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024]
@@ -81,6 +91,7 @@ scenes:
   passive:
     description: "passive spheres for the Krieger-Dougherty fit (fig:visc b)"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024]
@@ -95,6 +106,7 @@ scenes:
   size:
     description: "appendix fig:eta-N: N = 1024 to 8192 at phi = 0.1, gamma-dot = 1e-3"
     model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [1024, 2048, 4096, 8192]
