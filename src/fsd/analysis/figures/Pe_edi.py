@@ -32,7 +32,7 @@ def fig_Pe_edi(scalars, pdf=None, png=None):
             S.errorbar(ins, x, v, e, color=c, marker="o", ms=2, label=lab)
         G.log_if_positive(ins, x)
         ins.tick_params(labelsize=5)
-        ins.legend(fontsize=5, loc="upper left")
+        S.legend(ins, fontsize=5, loc="upper left")
         ins.set_title(rf"pullers, $\phi={phi0:g}$", fontsize=5)
     v, _ = G.col(G.shakers(df), "Phi_over_Phi0")
     if len(v) and np.all(v[np.isfinite(v)] > 0):

@@ -40,14 +40,48 @@ def col(df, name):
 
 
 def by_phi_b2(df):
-    """Yield (phi, B2, rows, style) for every shaker family, coloured by φ."""
+    """Yield (phi, B2, rows, style, label) for every shaker family.
+
+    Colour: φ; filled circles and solid lines: pullers, open squares and dashed
+    lines: pushers; large markers and thick lines: the largest |B2| present,
+    small and thin: the others (``shaker_key`` draws this key).
+    """
     phis = sorted(df["phi"].unique())
     cs = dict(zip(phis, S.colors(len(phis))))
+    big = df["B2"].abs().max() if len(df) else 0.0
     for (phi, b2), g in df.groupby(["phi", "B2"]):
         kind = "pullers" if b2 > 0 else "pushers"
-        style = S.shaker_style(b2) | {"color": cs[phi]}
+        size = {"markersize": 4.0, "linewidth": 1.0}
+        if abs(b2) < big:
+            size = {"markersize": 2.5, "linewidth": 0.6}
+        style = S.shaker_style(b2) | {"color": cs[phi]} | size
         label = rf"$\phi={phi:g}$, $B_2={b2:g}$ ({kind})"
         yield phi, b2, g.sort_values("shear_rate"), style, label
+
+
+def shaker_key(ax, df, **kw):
+    """A compact legend for ``by_phi_b2`` styles: one entry per φ, sign and |B2|."""
+    from matplotlib.lines import Line2D
+
+    if not len(df):
+        return None
+    phis = sorted(df["phi"].unique())
+    handles = [
+        Line2D([], [], color=c, lw=1.0, label=rf"$\phi={phi:g}$")
+        for phi, c in zip(phis, S.colors(len(phis)))
+    ]
+    signs = sorted({float(np.sign(b)) for b in df["B2"] if b != 0}, reverse=True)
+    for sg in signs:
+        st = S.shaker_style(sg)
+        kind = "pullers" if sg > 0 else "pushers"
+        handles.append(Line2D([], [], color="k", lw=0.8, label=kind, **st))
+    mags = sorted({abs(float(b)) for b in df["B2"] if b != 0}, reverse=True)
+    for k, m in enumerate(mags if len(mags) > 1 else []):
+        ms = 4.0 if k == 0 else 2.5
+        handles.append(
+            Line2D([], [], color="0.4", marker="o", ls="none", ms=ms, label=rf"$|B_2|={m:g}$")
+        )
+    return ax.legend(handles=handles, **({"loc": "best", "ncol": 2} | kw))
 
 
 def by_ell(df):
@@ -83,13 +117,15 @@ def shaker_families(ax, df, quantity, legend=True, **kw):
         return ""
     x, xerr, label, _ = shaker_axis(sh)
     sh = sh.assign(_x=x, _xerr=xerr)
-    for _phi, _b2, g, style, lab in by_phi_b2(sh):
+    alias = {"ms": "markersize", "lw": "linewidth", "ls": "linestyle"}
+    kw = {alias.get(k, k): v for k, v in kw.items()}
+    for _phi, _b2, g, style, _lab in by_phi_b2(sh):
         v, e = col(g, quantity)
-        S.errorbar(ax, g["_x"], v, e, label=lab, **style, **kw)
+        S.errorbar(ax, g["_x"], v, e, **(style | kw))
     log_if_positive(ax, sh["_x"].to_numpy())
     ax.set_xlabel(label)
     if legend:
-        ax.legend(loc="best", ncol=2)
+        shaker_key(ax, sh)
     return label
 
 
@@ -105,4 +141,4 @@ def abp_families(ax, df, quantity, legend=True, **kw):
     log_if_positive(ax, ab["Pe"].to_numpy())
     ax.set_xlabel(r"Pe $= \dot\gamma a^2/D_0$, $D_0 = U_s^2\tau_r/3$")
     if legend:
-        ax.legend(loc="best")
+        S.legend(ax, loc="best")

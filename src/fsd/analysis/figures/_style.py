@@ -89,6 +89,12 @@ def errorbar(ax, x, y, yerr=None, xerr=None, **kw):
         return ax.errorbar(x[ok][order], y[ok][order], yerr=sel(yerr), xerr=sel(xerr), **kw)
 
 
+def legend(ax, **kw):
+    """A legend if the axes have labelled artists (tiny data may have none)."""
+    handles, _ = ax.get_legend_handles_labels()
+    return ax.legend(**kw) if handles else None
+
+
 def note(ax, text):
     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=7, wrap=True)
 

@@ -25,6 +25,6 @@ def fig_eta_N(scalars, pdf=None, png=None):
         ax.set_title(rf"$\phi={d['phi'].iloc[0]:g}$, $\dot\gamma={d['shear_rate'].iloc[0]:g}$")
     ax.set_xlabel(r"$N$")
     ax.set_ylabel(r"$\eta_r$")
-    ax.legend(loc="best")
+    S.legend(ax, loc="best")
     S.save(fig, pdf, png)
     return fig

@@ -66,7 +66,7 @@ def fig_gr(rdf, contact_mu, pdf=None, png=None):
         ax.axhline(1.0, color="0.5", lw=0.5, ls=":")
         ax.set_xlabel(r"$r/a$")
         ax.set_ylabel(r"$g(r)$")
-        ax.legend(loc="lower right", fontsize=5)
+        S.legend(ax, loc="lower right", fontsize=5)
     S.panel_labels((a, b))
     S.save(fig, pdf, png)
     return fig

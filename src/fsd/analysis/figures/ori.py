@@ -18,7 +18,7 @@ def fig_ori(scalars, pdf=None, png=None):
     ab = G.abps(df)
     if len(ab):
         a.axhline(1.0 / np.sqrt(ab["N"].max()), color="0.5", lw=0.5, ls=":", label=r"$1/\sqrt{N}$")
-        a.legend(loc="best")
+        S.legend(a, loc="best")
     a.set_ylabel(r"$|\langle \mathbf{p}\rangle|$")
     G.shaker_families(b, df, "nematic")
     b.set_ylabel(r"$\lambda$")

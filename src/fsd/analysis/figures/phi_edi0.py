@@ -33,7 +33,7 @@ def fig_phi_edi0(scalars, samples, frames, pdf=None, png=None):
     a.axhline(1.0, color="0.5", lw=0.5, ls=":")
     a.set_xlabel(r"$t$")
     a.set_ylabel(r"$\Phi_\mathrm{int}/\Phi_\mathrm{iso}$")
-    a.legend(loc="best")
+    S.legend(a, loc="best")
     rest = df[(df["shear_rate"] == 0) & (df["kind"] == "shaker")] if len(df) else df
     for b2, g in rest.groupby("B2"):
         v, e = G.col(g, "Phi0_over_iso")
@@ -44,7 +44,7 @@ def fig_phi_edi0(scalars, samples, frames, pdf=None, png=None):
     b.axhline(1.0, color="0.5", lw=0.5, ls=":")
     b.set_xlabel(r"$\phi$")
     b.set_ylabel(r"$\Phi_0/\Phi_\mathrm{iso}$")
-    b.legend(loc="upper left")
+    S.legend(b, loc="upper left")
     if phis:
         ins = b.inset_axes([0.55, 0.12, 0.42, 0.38])
         top, topf = tot[tot["phi"] == phis[-1]], fr[fr["phi"] == phis[-1]]

@@ -105,9 +105,9 @@ def fig_visc(scalars, pdf=None, png=None):
     b.set_ylabel(r"$\eta_r$")
     b.set_xlim(0, 0.5)
     b.set_ylim(0.8, 6.0)
-    b.legend(loc="upper left", fontsize=5)
+    S.legend(b, loc="upper left", fontsize=5)
     if label:
-        a.legend(loc="best", ncol=2, fontsize=5)
+        G.shaker_key(a, G.shakers(df), fontsize=5)
     S.panel_labels((a, b))
     S.save(fig, pdf, png)
     return fig

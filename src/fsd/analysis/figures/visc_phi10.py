@@ -48,7 +48,7 @@ def fig_visc_phi10(scalars, pdf=None, png=None):
     a.set_xscale("log")
     a.set_xlabel(r"Pe")
     a.set_ylabel(r"$\eta_r$")
-    a.legend(loc="best", fontsize=5)
+    S.legend(a, loc="best", fontsize=5)
     if len(ab):
         ins = a.inset_axes([0.6, 0.6, 0.37, 0.35])
         G.abp_families(ins, d, "eta_r", legend=False, ms=2)
@@ -61,7 +61,7 @@ def fig_visc_phi10(scalars, pdf=None, png=None):
             S.errorbar(b, g["Pe"], g["_r"], g["_re"], label=lab, **style)
         b.axhline(0.0, color="0.5", lw=0.5, ls=":")
         b.set_xscale("log")
-        b.legend(loc="best")
+        S.legend(b, loc="best")
         ins = b.inset_axes([0.6, 0.12, 0.37, 0.35])
         for ell, g, style, _lab in G.by_ell(ab):
             est = [
