@@ -18,7 +18,9 @@
 # 0 (the rest state every Phi_0, Pi_0 and D0 normalisation needs), then a 1-2-5
 # series from 0.01 to 3.  The lower end: the appendix says its gamma-dot = 1e-3
 # runs sit at Pe about ten times below the first points of fig:visc-phi10, so the
-# grid starts at 0.01; the upper end is the tables' 3.
+# grid starts at 0.01; the upper end is the tables' 3.  Shakers add 0.001 and
+# 0.003: fig:pxpy's 1 < Pe < 10 is gamma-dot ~ 0.001-0.008 for B2 = +-0.2 with
+# the D0 ~ 8e-4 measured in the default runs (N = 128, phi = 0.1-0.4).
 #
 # Run lengths are not given in the paper; they are our choice: shakers
 # t_end = 200 (10 tau_a for the slowest, B2 = 0.05, tau_a = 20), ABPs 600 (4 tau_r
@@ -42,7 +44,7 @@ scenes:
     N: [1024]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{B2: 0.05}, {B2: -0.05}, {B2: 0.1}, {B2: -0.1}, {B2: 0.2}, {B2: -0.2}]
-    shear_rate: &grid [0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 3]
+    shear_rate: [0, 0.001, 0.003, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 3]
     seeds: [1]
     rest_seeds: [1, 2, 3]  # three initial conditions (fig:phi-edi0)
     dt: 0.025
@@ -81,7 +83,7 @@ scenes:
       - {B1: 0.05, tau_r: 30.0}    # l_p = 1
       - {B1: 0.1, tau_r: 45.0}     # l_p = 3
       - {B1: 0.1, tau_r: 150.0}    # l_p = 10
-    shear_rate: *grid
+    shear_rate: [0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 3]
     dt: 0.025
     t_end: 600.0
     output: {frame_every: 80, series_every: 1, checkpoint_every: 400}
