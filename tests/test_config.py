@@ -1,6 +1,10 @@
 """Run configuration: defaults, YAML loading, one clear error per bad input."""
 
+import re
+from pathlib import Path
+
 import pytest
+import yaml
 
 from fsd.runs.config import ConfigError, RunConfig, dump_config, load_config, validate
 
@@ -96,3 +100,16 @@ def test_balanced_orientations_need_n_divisible_by_8():
         validate({"N": 60, "initial": {"orientations": "balanced"}})
     with pytest.raises(ConfigError, match="'initial.orientations'"):
         validate({"initial": {"orientations": "isotropic"}})
+
+
+def test_readme_run_configuration_is_valid_and_shows_the_defaults():
+    """The README's run-configuration block validates, and its sub-blocks are the defaults."""
+    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    block = re.search(r"```yaml\n(.*?)```", text, re.S).group(1)
+    data = yaml.safe_load(block)
+    cfg = validate(data)
+    defaults = RunConfig()
+    for key in ("repulsion", "adaptive", "output", "initial"):
+        assert getattr(cfg, key) == getattr(defaults, key), key
+    for key in ("N", "phi", "model", "tolerance", "integrator", "dt", "t_end", "max_overlap"):
+        assert getattr(cfg, key) == getattr(defaults, key), key
