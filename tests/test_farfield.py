@@ -268,3 +268,23 @@ def test_wide_box_large_tilt_matches_direct():
     M = DirectEwald(x, box).matrix
     y = rng.standard_normal(11 * len(x))
     assert _rel(ff.FarFieldMobility(x, box, tol=1e-4).matvec(y), M @ y) < 1e-4
+
+
+@pytest.mark.parametrize("tilt", [0.0, 0.3])
+def test_threaded_apply_matches_direct_and_serial(config, direct, tilt):
+    """threads = 2 (threaded spread, interpolation and pair sum): the same M∞
+    as direct Ewald to ε, and as the serial path to rounding."""
+    import numba
+
+    x, L = config
+    box = Box((L, L, L), tilt)
+    y = np.random.default_rng(3).standard_normal(11 * len(x))
+    before = numba.get_num_threads()
+    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    try:
+        threaded = ff.FarFieldMobility(x, box, tol=1e-3, threads=2).matvec(y)
+    finally:
+        numba.set_num_threads(before)
+    serial = ff.FarFieldMobility(x, box, tol=1e-3, threads=1).matvec(y)
+    assert _rel(threaded, direct(tilt) @ y) < 1e-3
+    assert _rel(threaded, serial) < 1e-13

@@ -32,7 +32,7 @@ positive definite and an isolated sphere has the self blocks 1, 3/4, 9/10.
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 # Order of the tabulated functions: 0..3 = α_0..α_3, 4..7 = β_0..β_3.
 N_FUNC = 8
@@ -445,6 +445,34 @@ def real_space_sum_pre(pi, pj, d, fn, F, D, U, G):
         f = fn[p]
         _apply_one(-x0, -x1, -x2, f, F, D, j, U, G, i)
         _apply_one(x0, x1, x2, f, F, D, i, U, G, j)
+
+
+@njit(cache=True, parallel=True)
+def real_space_sum_pre_parallel(pi, pj, d, fn, F, D, U, G, Ub, Gb):
+    """``real_space_sum_pre`` with T = len(Ub) threads: thread c sums pairs
+    [c P/T, (c+1) P/T) into its own Ub[c], Gb[c] (overwritten), then the
+    buffers are added to U, G (a pair writes to both of its particles)."""
+    P = pi.shape[0]
+    T = Ub.shape[0]
+    for c in prange(T):
+        Ub[c].ravel()[:] = 0.0
+        Gb[c].ravel()[:] = 0.0
+        Uc = Ub[c]
+        Gc = Gb[c]
+        for p in range(c * P // T, (c + 1) * P // T):
+            i = pi[p]
+            j = pj[p]
+            x0, x1, x2 = d[p, 0], d[p, 1], d[p, 2]
+            f = fn[p]
+            _apply_one(-x0, -x1, -x2, f, F, D, j, Uc, Gc, i)
+            _apply_one(x0, x1, x2, f, F, D, i, Uc, Gc, j)
+    n = U.shape[0]
+    for k in prange(n):
+        for c in range(T):
+            for a in range(3):
+                U[k, a] += Ub[c, k, a]
+                for b in range(3):
+                    G[k, a, b] += Gb[c, k, a, b]
 
 
 @njit(cache=True)

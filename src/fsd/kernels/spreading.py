@@ -17,13 +17,16 @@ is one cache line: c = 0–2 a force density Σ g F, 3–5 the force density of
 the dipoles, −D_ab ∂_a g = κ d_a D_ab g (κ = 1/σ²) (Fiore et al., J. Chem.
 Phys. 146, 124116 (2017), spreading of the PSE method).  Interpolation is the
 adjoint: U = dV Σ g u, G_ab = dV Σ κ d_a g v_b, dV the cell volume.
-Serial loops: the spread writes to overlapping nodes.
+The serial spread writes to overlapping nodes; ``spread_parallel`` gives each
+thread a contiguous range of particles and its own grid, then sums the grids.
+Interpolation writes only its own particle's outputs, so its particle loop is
+a ``prange`` (``interpolate_parallel``).
 """
 
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 @njit(cache=True)
@@ -60,13 +63,12 @@ def gaussian_factors(s, dims, Ps, hx, hs, hy, hz, sigma, start, u, start1, u1, g
 
 
 @njit(cache=True)
-def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
-    """grid[..., 0:3] += Σ_p g F_p, grid[..., 3:6] += Σ_p κ g d_a D_p,ab (zeroed by caller)."""
-    n = F.shape[0]
+def _spread_range(p0, p1, F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
+    """The spread of particles p0 ≤ p < p1 into grid (accumulated)."""
     P1, P2, P3 = gx.shape[1], gy.shape[1], gz.shape[1]
     N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
     idx3 = np.empty(P3, dtype=np.int64)
-    for p in range(n):
+    for p in range(p0, p1):
         k3 = start[p, 2] % N3
         for m3 in range(P3):
             idx3[m3] = (k3 + m3) % N3
@@ -96,13 +98,37 @@ def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
 
 
 @njit(cache=True)
-def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
+def spread(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid):
+    """grid[..., 0:3] += Σ_p g F_p, grid[..., 3:6] += Σ_p κ g d_a D_p,ab (zeroed by caller)."""
+    _spread_range(0, F.shape[0], F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa,
+                  grid)  # fmt: skip
+
+
+@njit(cache=True, parallel=True)
+def spread_parallel(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, grid, bufs):
+    """``spread`` with T = len(bufs) threads: thread c spreads particles
+    [c n/T, (c+1) n/T) into bufs[c] (same shape as grid, overwritten), then the
+    buffers are summed into grid (zeroed by the caller).  Particles in grid order
+    (``FarFieldMobility``) make each range a compact region of the grid."""
+    n = F.shape[0]
+    T = bufs.shape[0]
+    for c in prange(T):
+        bufs[c].ravel()[:] = 0.0
+        _spread_range(c * n // T, (c + 1) * n // T, F, D, start, u, start1, u1, gx, gy, gz,
+                      hx, hs, hy, hz, kappa, bufs[c])  # fmt: skip
+    N1 = grid.shape[0]
+    for i1 in prange(N1):
+        for c in range(T):
+            grid[i1] += bufs[c, i1]
+
+
+def _interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
     """U_p = dV Σ g grid[..., 0:3]; G_p,ab = dV Σ κ d_a g grid[..., 3+b] (overwrites U, G)."""
     n = U.shape[0]
     P1, P2, P3 = gx.shape[1], gy.shape[1], gz.shape[1]
     N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
-    idx3 = np.empty(P3, dtype=np.int64)
-    for p in range(n):
+    for p in prange(n):
+        idx3 = np.empty(P3, dtype=np.int64)  # per particle: prange-safe scratch
         k3 = start[p, 2] % N3
         for m3 in range(P3):
             idx3[m3] = (k3 + m3) % N3
@@ -161,6 +187,11 @@ def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, d
         for a in range(3):
             for b in range(3):
                 G[p, a, b] = dV * kappa * g[a, b]
+
+
+#: serial and threaded builds of the same interpolation (each p writes only U[p], G[p])
+interpolate = njit(cache=True)(_interpolate)
+interpolate_parallel = njit(cache=True, parallel=True)(_interpolate)
 
 
 @njit(cache=True)

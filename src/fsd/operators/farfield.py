@@ -316,6 +316,13 @@ class FarFieldMobility:
             tuple(float(v) for v in box.L), float(box.tilt), p.grid, p.xi, p.eta
         )
         self._basis = np.ascontiguousarray(tensors.BASIS)
+        # threads > 1: spreading, interpolation and the pair sum run threaded too, with
+        # one grid and one (U, G) buffer per thread (the FFTs use FFTW's threads)
+        T = self.threads
+        if T > 1:
+            self._grids = np.empty((T, *self._rarr.shape))
+            self._Ub = np.empty((T, n, 3))
+            self._Gb = np.empty((T, n, 3, 3))
         self.timings = {}
 
     @property
@@ -346,7 +353,11 @@ class FarFieldMobility:
         er.sources(yp, self._basis, F, D)
         grid = self._rarr
         grid[...] = 0.0
-        sp.spread(F, D, *self._stencil, *self._h, self._kappa, grid)
+        par = self.threads > 1
+        if par:
+            sp.spread_parallel(F, D, *self._stencil, *self._h, self._kappa, grid, self._grids)
+        else:
+            sp.spread(F, D, *self._stencil, *self._h, self._kappa, grid)
         t1 = time.perf_counter()
         self._fwd.execute()
         t2 = time.perf_counter()
@@ -356,9 +367,15 @@ class FarFieldMobility:
         t4 = time.perf_counter()
         U = np.empty((n, 3))
         G = np.empty((n, 3, 3))
-        sp.interpolate(grid, *self._stencil, *self._h, self._kappa, self._dV, U, G)
+        interp = sp.interpolate_parallel if par else sp.interpolate
+        interp(grid, *self._stencil, *self._h, self._kappa, self._dV, U, G)
         t5 = time.perf_counter()
-        er.real_space_sum_pre(self._pi, self._pj, self._pd, self._fn, F, D, U, G)
+        if par:
+            er.real_space_sum_pre_parallel(
+                self._pi, self._pj, self._pd, self._fn, F, D, U, G, self._Ub, self._Gb
+            )
+        else:
+            er.real_space_sum_pre(self._pi, self._pj, self._pd, self._fn, F, D, U, G)
         outp = np.empty((n, 11))
         er.outputs(U, G, self._basis, outp)
         er.add_self(yp, *self.self_terms, outp)
