@@ -25,6 +25,7 @@ from fsd.workflow_config import (
     expand_runs,
     load_workflow_config,
     number,
+    run_config_text,
 )
 
 CONFIGS = ("ci", "config", "paper")
@@ -209,6 +210,19 @@ def test_scene_orientations_reach_every_run_and_are_checked():
     cfg["scenes"]["shakers"]["N"] = [60]
     with pytest.raises(WorkflowConfigError, match="divisible by 8, got N = 60"):
         expand_runs(load_workflow_config(cfg))
+
+
+def test_run_config_text_round_trips(tmp_path):
+    from fsd.runs.config import load_config, validate
+
+    runs = expand_runs(
+        load_workflow_config(yaml.safe_load((REPO / "config" / "config.yaml").read_text()))
+    )
+    for name in list(runs)[::37]:
+        rc = runs[name][1]
+        path = tmp_path / "run.yaml"
+        path.write_text(run_config_text(rc))
+        assert load_config(path) == validate(rc), name
 
 
 def test_figure_without_its_scene_is_an_error():

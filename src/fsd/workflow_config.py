@@ -36,6 +36,7 @@ __all__ = [
     "expand_runs",
     "figure_inputs",
     "write_run_config",
+    "run_config_text",
 ]
 
 #: Scene names the figures know about.
@@ -328,11 +329,16 @@ def expand_runs(cfg: WorkflowConfig) -> dict[str, tuple[Run, dict]]:
     return out
 
 
+def run_config_text(config: dict) -> str:
+    """One run configuration as YAML text (keys in the documented order)."""
+    head = "# written by the fsd workflow (config -> results/configs); do not edit\n"
+    return head + yaml.safe_dump(config, sort_keys=False)
+
+
 def write_run_config(path, config: dict, log=None) -> None:
-    """Write one run configuration as YAML (keys in the documented order)."""
+    """Write one run configuration as YAML (``run_config_text``)."""
     with open(path, "w") as fh:
-        fh.write("# written by the fsd workflow (config -> results/configs); do not edit\n")
-        yaml.safe_dump(config, fh, sort_keys=False)
+        fh.write(run_config_text(config))
     if log is not None:
         with open(log, "w") as fh:
             fh.write(f"wrote {path}\n")

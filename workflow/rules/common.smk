@@ -12,6 +12,7 @@ from fsd.workflow_config import (
     expand_runs,
     figure_inputs,
     load_workflow_config,
+    run_config_text,
 )
 
 # Without --configfile, read the default config/config.yaml (a `configfile:`

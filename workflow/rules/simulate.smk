@@ -2,18 +2,22 @@
 
 
 rule run_config:
-    """Write the run configuration of one parameter point (YAML, fsd.runs.config keys)."""
+    """Write the run configuration of one parameter point (YAML, fsd.runs.config keys).
+
+    The text is made here, while the workflow is parsed; the job is one printf
+    (a `run:` job costs a Snakemake subprocess, about 3 s, for each of hundreds of
+    points).  A changed configuration changes params.text and so reruns the job."""
     output:
         "results/configs/{scene}/{point}.yaml",
     params:
-        config=lambda wc: RUNS[f"{wc.scene}/{wc.point}"][1],
+        text=lambda wc: run_config_text(RUNS[f"{wc.scene}/{wc.point}"][1]),
     log:
         "results/logs/configs/{scene}/{point}.log",
     localrule: True
-    run:
-        from fsd.workflow_config import write_run_config
-
-        write_run_config(output[0], params.config, log=log[0])
+    conda:
+        "../envs/fsd.yaml"
+    shell:
+        "printf '%s' {params.text:q} > {output} && echo 'wrote {output}' > {log}"
 
 
 rule simulate:
