@@ -436,15 +436,21 @@ def pair_functions(r, tab, h, out):
 
 
 @njit(cache=True)
-def real_space_sum_pre(pi, pj, d, fn, F, D, U, G):
-    """real_space_sum with the pair functions precomputed (``pair_functions``)."""
-    for p in range(pi.shape[0]):
+def _pair_range(p0, p1, pi, pj, d, fn, F, D, U, G):
+    """Pairs p0 ≤ p < p1 of the precomputed pair sum, accumulated into U, G."""
+    for p in range(p0, p1):
         i = pi[p]
         j = pj[p]
         x0, x1, x2 = d[p, 0], d[p, 1], d[p, 2]
         f = fn[p]
         _apply_one(-x0, -x1, -x2, f, F, D, j, U, G, i)
         _apply_one(x0, x1, x2, f, F, D, i, U, G, j)
+
+
+@njit(cache=True)
+def real_space_sum_pre(pi, pj, d, fn, F, D, U, G):
+    """real_space_sum with the pair functions precomputed (``pair_functions``)."""
+    _pair_range(0, pi.shape[0], pi, pj, d, fn, F, D, U, G)
 
 
 @njit(cache=True, parallel=True)
@@ -457,15 +463,7 @@ def real_space_sum_pre_parallel(pi, pj, d, fn, F, D, U, G, Ub, Gb):
     for c in prange(T):
         Ub[c].ravel()[:] = 0.0
         Gb[c].ravel()[:] = 0.0
-        Uc = Ub[c]
-        Gc = Gb[c]
-        for p in range(c * P // T, (c + 1) * P // T):
-            i = pi[p]
-            j = pj[p]
-            x0, x1, x2 = d[p, 0], d[p, 1], d[p, 2]
-            f = fn[p]
-            _apply_one(-x0, -x1, -x2, f, F, D, j, Uc, Gc, i)
-            _apply_one(x0, x1, x2, f, F, D, i, Uc, Gc, j)
+        _pair_range(c * P // T, (c + 1) * P // T, pi, pj, d, fn, F, D, Ub[c], Gb[c])
     n = U.shape[0]
     for k in prange(n):
         for c in range(T):
