@@ -122,76 +122,89 @@ def spread_parallel(F, D, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kapp
             grid[i1] += bufs[c, i1]
 
 
-def _interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
-    """U_p = dV Σ g grid[..., 0:3]; G_p,ab = dV Σ κ d_a g grid[..., 3+b] (overwrites U, G)."""
-    n = U.shape[0]
+@njit(cache=True)
+def _interpolate_one(p, grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
+    """Interpolation for particle p: writes U[p], G[p] only."""
     P1, P2, P3 = gx.shape[1], gy.shape[1], gz.shape[1]
     N1, N2, N3 = grid.shape[0], grid.shape[1], grid.shape[2]
-    for p in prange(n):
-        idx3 = np.empty(P3, dtype=np.int64)  # per particle: prange-safe scratch
-        k3 = start[p, 2] % N3
-        for m3 in range(P3):
-            idx3[m3] = (k3 + m3) % N3
-        c0 = 0.0
-        c1 = 0.0
-        c2 = 0.0
-        g = np.zeros((3, 3))
-        for m2 in range(P2):
-            i2 = (start[p, 1] + m2) % N2
-            e2 = m2 - u[p, 1]
-            dy = e2 * hy
-            for m1 in range(P1):
-                i1 = (start1[p, m2] + m1) % N1
-                dx = (m1 - u1[p, m2]) * hx + e2 * hs
-                w12 = gx[p, m1, m2] * gy[p, m2]
-                s0 = 0.0
-                s1 = 0.0
-                s2 = 0.0
-                z0 = 0.0
-                z1 = 0.0
-                z2 = 0.0
-                v0 = 0.0
-                v1 = 0.0
-                v2 = 0.0
-                for m3 in range(P3):
-                    i3 = idx3[m3]
-                    w = gz[p, m3]
-                    dz = (m3 - u[p, 2]) * hz
-                    s0 += w * grid[i1, i2, i3, 0]
-                    s1 += w * grid[i1, i2, i3, 1]
-                    s2 += w * grid[i1, i2, i3, 2]
-                    a = grid[i1, i2, i3, 3] * w
-                    b = grid[i1, i2, i3, 4] * w
-                    cc = grid[i1, i2, i3, 5] * w
-                    v0 += a
-                    v1 += b
-                    v2 += cc
-                    z0 += dz * a
-                    z1 += dz * b
-                    z2 += dz * cc
-                c0 += w12 * s0
-                c1 += w12 * s1
-                c2 += w12 * s2
-                g[0, 0] += w12 * dx * v0
-                g[0, 1] += w12 * dx * v1
-                g[0, 2] += w12 * dx * v2
-                g[1, 0] += w12 * dy * v0
-                g[1, 1] += w12 * dy * v1
-                g[1, 2] += w12 * dy * v2
-                g[2, 0] += w12 * z0
-                g[2, 1] += w12 * z1
-                g[2, 2] += w12 * z2
-        U[p, 0] = dV * c0
-        U[p, 1] = dV * c1
-        U[p, 2] = dV * c2
-        for a in range(3):
-            for b in range(3):
-                G[p, a, b] = dV * kappa * g[a, b]
+    # no scratch arrays: the loop body allocates nothing
+    k3 = start[p, 2] % N3
+    c0 = 0.0
+    c1 = 0.0
+    c2 = 0.0
+    g00 = g01 = g02 = g10 = g11 = g12 = g20 = g21 = g22 = 0.0
+    for m2 in range(P2):
+        i2 = (start[p, 1] + m2) % N2
+        e2 = m2 - u[p, 1]
+        dy = e2 * hy
+        for m1 in range(P1):
+            i1 = (start1[p, m2] + m1) % N1
+            dx = (m1 - u1[p, m2]) * hx + e2 * hs
+            w12 = gx[p, m1, m2] * gy[p, m2]
+            s0 = 0.0
+            s1 = 0.0
+            s2 = 0.0
+            z0 = 0.0
+            z1 = 0.0
+            z2 = 0.0
+            v0 = 0.0
+            v1 = 0.0
+            v2 = 0.0
+            for m3 in range(P3):
+                i3 = k3 + m3
+                if i3 >= N3:
+                    i3 -= N3
+                w = gz[p, m3]
+                dz = (m3 - u[p, 2]) * hz
+                s0 += w * grid[i1, i2, i3, 0]
+                s1 += w * grid[i1, i2, i3, 1]
+                s2 += w * grid[i1, i2, i3, 2]
+                a = grid[i1, i2, i3, 3] * w
+                b = grid[i1, i2, i3, 4] * w
+                cc = grid[i1, i2, i3, 5] * w
+                v0 += a
+                v1 += b
+                v2 += cc
+                z0 += dz * a
+                z1 += dz * b
+                z2 += dz * cc
+            c0 += w12 * s0
+            c1 += w12 * s1
+            c2 += w12 * s2
+            g00 += w12 * dx * v0
+            g01 += w12 * dx * v1
+            g02 += w12 * dx * v2
+            g10 += w12 * dy * v0
+            g11 += w12 * dy * v1
+            g12 += w12 * dy * v2
+            g20 += w12 * z0
+            g21 += w12 * z1
+            g22 += w12 * z2
+    U[p, 0] = dV * c0
+    U[p, 1] = dV * c1
+    U[p, 2] = dV * c2
+    s = dV * kappa
+    G[p, 0, 0], G[p, 0, 1], G[p, 0, 2] = s * g00, s * g01, s * g02
+    G[p, 1, 0], G[p, 1, 1], G[p, 1, 2] = s * g10, s * g11, s * g12
+    G[p, 2, 0], G[p, 2, 1], G[p, 2, 2] = s * g20, s * g21, s * g22
 
 
-#: serial and threaded builds of the same interpolation (each p writes only U[p], G[p])
-interpolate = njit(cache=True)(_interpolate)
-interpolate_parallel = njit(cache=True, parallel=True)(_interpolate)
+@njit(cache=True)
+def interpolate(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
+    """U_p = dV Σ g grid[..., 0:3]; G_p,ab = dV Σ κ d_a g grid[..., 3+b] (overwrites U, G)."""
+    for p in range(U.shape[0]):
+        _interpolate_one(p, grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G)
+
+
+@njit(cache=True, parallel=True)
+def interpolate_parallel(grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G):
+    """``interpolate`` threaded over particles (each writes only U[p], G[p]).
+
+    A function of its own, not a second ``njit`` of the same Python function:
+    numba's on-disk cache keys on the function, so the two builds would share
+    one cache entry and the parallel one could load the serial code."""
+    for p in prange(U.shape[0]):
+        _interpolate_one(p, grid, start, u, start1, u1, gx, gy, gz, hx, hs, hy, hz, kappa, dV, U, G)
 
 
 @njit(cache=True)
