@@ -43,10 +43,13 @@
 #   orientations (at rest <p(t).p(0)> = 0.93 at t = 20, 0.5 at t = 100, 0.25 at
 #   t = 200) and <p_x p_y> wanders to +-0.02-0.04 (seed 1: +0.019 for pullers,
 #   -0.027 for pushers at t = 10-20; seed 2: -0.011 and +0.004), about the
-#   sqrt(1/(15 N)) = 0.023 of N independent directions.  At rest pushers are
-#   pullers run backwards in time, so one seed gives pullers and pushers
-#   opposite signs by itself.  Hence two seeds per sheared point, averaged with
-#   an error that includes the spread across seeds.
+#   sqrt(1/(15 N)) = 0.023 of N independent directions.  From one initial
+#   state pullers and pushers drifted to opposite signs for both seeds (Stokes
+#   flow is reversible and B2 -> -B2 reverses every active velocity, so apart
+#   from the repulsion, which does not flip, pushers at rest retrace pullers
+#   backwards in time): one seed gives "the paper's sign" or its reverse by
+#   chance.  Hence two seeds per sheared point, averaged with an error that
+#   includes the spread across seeds.
 # - The shear response of <p_x p_y> within these runs is small: the sheared
 #   run minus the rest run of the same seed (same initial state) is below 0.003
 #   up to t = 50 at gamma-dot = 0.001-0.03; later the two decorrelate.  So the
