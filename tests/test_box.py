@@ -2,10 +2,12 @@
 
 import itertools
 
+import numba
 import numpy as np
 import pytest
 
 from fsd import Box
+from fsd.kernels import cells
 
 
 def brute_pairs(box, x, rc):
@@ -79,9 +81,26 @@ def test_minimum_image_is_shortest(tilt):
     assert np.allclose(n, np.round(n), atol=1e-9)
 
 
+@pytest.fixture(params=["serial", "threaded"])
+def search(request, monkeypatch):
+    """Run Box.pairs on the serial or on the threaded cell-list kernel."""
+    if request.param == "threaded":
+        if numba.config.NUMBA_NUM_THREADS < 2:
+            pytest.skip("numba has one thread")
+        monkeypatch.setattr(cells, "PARALLEL_THRESHOLD", 1)
+        monkeypatch.setattr(cells, "pair_images", None)  # fail if the serial one is called
+        before = numba.get_num_threads()
+        numba.set_num_threads(2)
+        yield request.param
+        numba.set_num_threads(before)
+    else:
+        monkeypatch.setattr(cells, "pair_images_parallel", None)
+        yield request.param
+
+
 @pytest.mark.parametrize("tilt", [0.0, 0.3, -0.5, 0.5])
 @pytest.mark.parametrize("L,rc", [(10.0, 2.5), (6.0, 4.0), (5.0, 7.5)])
-def test_pairs_match_brute_force(tilt, L, rc):
+def test_pairs_match_brute_force(tilt, L, rc, search):
     b = Box((L, 1.1 * L, 0.9 * L), tilt, wrap=False)
     rng = np.random.default_rng(3)
     x = rng.uniform(0, L, (25, 3))

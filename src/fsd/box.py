@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from .kernels import cells as _cells
@@ -141,9 +142,8 @@ class Box:
             k = int(np.argmax(nc))
             nc[k] = max(1, nc[k] // 2)
         m = np.ceil(cutoff * nc / w).astype(np.int64)
-        kernel = (
-            _cells.pair_images_parallel if n >= _cells.PARALLEL_THRESHOLD else _cells.pair_images
-        )
+        threaded = n >= _cells.PARALLEL_THRESHOLD and numba.get_num_threads() > 1
+        kernel = _cells.pair_images_parallel if threaded else _cells.pair_images
         i, j, d, img = kernel(
             s,
             *self._args(),

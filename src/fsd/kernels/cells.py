@@ -129,31 +129,14 @@ def _build_cells(s, n1, n2, n3):
 
 
 @njit(cache=True)
-def _visit(
-    i,
-    s,
-    ss,
-    Lx,
-    Ly,
-    Lz,
-    shift,
-    rc2,
-    n1,
-    n2,
-    n3,
-    m1,
-    m2,
-    m3,
-    start,
-    order,
-    cell_of,
-    write,
-    base,
-    out_j,
-    out_d,
-    out_img,
-):
-    """Count (write=False) or store (write=True) the pair images of particle i."""
+def _visit(i, s, ss, geo, grid, start, order, cell_of, write, base, out_j, out_d, out_img):
+    """Count (write=False) or store (write=True) the pair images of particle i.
+
+    ``geo`` = (Lx, Ly, Lz, shift, rc²), ``grid`` = (n1, n2, n3, m1, m2, m3):
+    cells per direction and the cell offsets to visit.
+    """
+    Lx, Ly, Lz, shift, rc2 = geo[0], geo[1], geo[2], geo[3], geo[4]
+    n1, n2, n3, m1, m2, m3 = grid[0], grid[1], grid[2], grid[3], grid[4], grid[5]
     c = cell_of[i]
     c1 = c // (n2 * n3)
     c2 = (c // n3) % n2
@@ -201,13 +184,9 @@ def _visit(
     return k
 
 
-def _pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
-    """Every pair image within rc, each unordered pair image once.
-
-    Returns (i, j, d, img): d[p] = x_j + H img[p] - x_i for the fractional
-    coordinates s (wrapped to [0,1)), with i < j, or i == j for a particle's
-    own periodic images (one of each +-img).
-    """
+@njit(cache=True)
+def _search_setup(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
+    """Cell lists, the cell-ordered copy of s, the packed geometry, zero counts."""
     n = s.shape[0]
     cell_of, start, order = _build_cells(s, n1, n2, n3)
     ss = np.empty_like(s)  # positions in cell order
@@ -215,75 +194,87 @@ def _pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
         ss[t, 0] = s[order[t], 0]
         ss[t, 1] = s[order[t], 1]
         ss[t, 2] = s[order[t], 2]
-    rc2 = rc * rc
-    counts = np.zeros(n + 1, dtype=np.int64)
-    dummy_j = np.empty(0, dtype=np.int64)
-    dummy_d = np.empty((0, 3), dtype=np.float64)
-    dummy_img = np.empty((0, 3), dtype=np.int64)
-    for i in prange(n):
-        counts[i + 1] = _visit(
-            i,
-            s,
-            ss,
-            Lx,
-            Ly,
-            Lz,
-            shift,
-            rc2,
-            n1,
-            n2,
-            n3,
-            m1,
-            m2,
-            m3,
-            start,
-            order,
-            cell_of,
-            False,
-            0,
-            dummy_j,
-            dummy_d,
-            dummy_img,
-        )
+    geo = np.array([Lx, Ly, Lz, shift, rc * rc])
+    grid = np.array([n1, n2, n3, m1, m2, m3], dtype=np.int64)
+    return cell_of, start, order, ss, geo, grid, np.zeros(n + 1, dtype=np.int64)
+
+
+@njit(cache=True)
+def _empty_output():
+    """Zero-length output arrays for the counting pass."""
+    return (
+        np.empty(0, dtype=np.int64),
+        np.empty((0, 3), dtype=np.float64),
+        np.empty((0, 3), dtype=np.int64),
+    )
+
+
+@njit(cache=True)
+def _allocate(counts):
+    """Turn per-particle counts (in counts[1:]) into offsets; allocate the output."""
+    n = counts.shape[0] - 1
     for i in range(n):
         counts[i + 1] += counts[i]
     total = counts[n]
     out_i = np.empty(total, dtype=np.int64)
+    for i in range(n):
+        for p in range(counts[i], counts[i + 1]):
+            out_i[p] = i
     out_j = np.empty(total, dtype=np.int64)
     out_d = np.empty((total, 3), dtype=np.float64)
     out_img = np.empty((total, 3), dtype=np.int64)
-    for i in prange(n):
-        for p in range(counts[i], counts[i + 1]):
-            out_i[p] = i
-        _visit(
-            i,
-            s,
-            ss,
-            Lx,
-            Ly,
-            Lz,
-            shift,
-            rc2,
-            n1,
-            n2,
-            n3,
-            m1,
-            m2,
-            m3,
-            start,
-            order,
-            cell_of,
-            True,
-            counts[i],
-            out_j,
-            out_d,
-            out_img,
-        )
     return out_i, out_j, out_d, out_img
 
 
-#: serial and threaded builds of the same kernel; threads pay off only for
-#: large N (thread start-up costs more than a small search)
-pair_images = njit(cache=True)(_pair_images)
-pair_images_parallel = njit(cache=True, parallel=True)(_pair_images)
-PARALLEL_THRESHOLD = 4096
+@njit(cache=True)
+def pair_images(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
+    """Every pair image within rc, each unordered pair image once.
+
+    Returns (i, j, d, img): d[p] = x_j + H img[p] - x_i for the fractional
+    coordinates s (wrapped to [0,1)), with i < j, or i == j for a particle's
+    own periodic images (one of each +-img).  Serial; ``pair_images_parallel``
+    is the threaded twin.
+    """
+    n = s.shape[0]
+    cell_of, start, order, ss, geo, grid, counts = _search_setup(
+        s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3
+    )
+    no_j, no_d, no_img = _empty_output()
+    for i in range(n):
+        counts[i + 1] = _visit(
+            i, s, ss, geo, grid, start, order, cell_of, False, 0, no_j, no_d, no_img
+        )
+    out_i, out_j, out_d, out_img = _allocate(counts)
+    for i in range(n):
+        _visit(i, s, ss, geo, grid, start, order, cell_of, True, counts[i], out_j, out_d, out_img)
+    return out_i, out_j, out_d, out_img
+
+
+@njit(cache=True, parallel=True)
+def pair_images_parallel(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
+    """``pair_images`` with the two passes over particles threaded.
+
+    A separate function, not a second ``njit`` of the same one: numba's cache
+    keys an entry by the function's source, not by its flags, so two builds
+    of one function share whichever compiled first.  Each iteration writes
+    only its own slots of counts and of the output.
+    """
+    n = s.shape[0]
+    cell_of, start, order, ss, geo, grid, counts = _search_setup(
+        s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3
+    )
+    no_j, no_d, no_img = _empty_output()
+    for i in prange(n):
+        counts[i + 1] = _visit(
+            i, s, ss, geo, grid, start, order, cell_of, False, 0, no_j, no_d, no_img
+        )
+    out_i, out_j, out_d, out_img = _allocate(counts)
+    for i in prange(n):
+        _visit(i, s, ss, geo, grid, start, order, cell_of, True, counts[i], out_j, out_d, out_img)
+    return out_i, out_j, out_d, out_img
+
+
+#: the smallest N searched on threads (when numba has more than one): two
+#: threads halved the search from N = 512 up (bench: 0.81 -> 0.39 ms at 512,
+#: 6.9 -> 3.4 ms at 4096)
+PARALLEL_THRESHOLD = 1024
