@@ -1,5 +1,9 @@
 """The public API of architecture.md is importable from the top-level package."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 
 import fsd
@@ -30,3 +34,16 @@ def test_mobility_shapes_and_isolated_limit():
 
 def test_analysis_subpackage():
     assert hasattr(fsd.analysis, "block_average")
+
+
+def _wait_policy(env):
+    code = "import os, fsd; print(os.environ['OMP_WAIT_POLICY'])"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return out.stdout.strip()
+
+
+def test_import_sets_passive_openmp_waiting_unless_the_user_chose():
+    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+    assert _wait_policy(env) == "PASSIVE"
+    assert _wait_policy({**env, "OMP_WAIT_POLICY": "ACTIVE"}) == "ACTIVE"
