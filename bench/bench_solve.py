@@ -3,9 +3,12 @@
 For shakers (B2 = 0.2) in shear (gamma-dot = 1) at several N and phi it reports
 the time per solve (operators built once, as in a time step), the time per
 step (building the far field, the near field and the preconditioner, plus the
-solve: ``step_s``), the GMRES iterations with and without the preconditioner
-(the latter for N <= 2048), the share of the far field, the near field and the
-preconditioner in the solve, and the peak memory.
+solve: ``step_s``; the fastest of ``--repeats`` cold-start builds and solves,
+since a run repeats them and a shared machine adds only delays), the GMRES
+iterations with the preconditioner, with its block part alone (no long-wave
+modes: ``iterations_block``) and without any (``iterations_plain``; both for
+N <= 2048), the number of long-wave columns (``modes``), the share of the far
+field, the near field and the preconditioner in the solve, and the peak memory.
 
 Each point runs in a fresh Python process (after a small warm-up solve that
 loads the numba kernels), which reports its peak resident set size
@@ -49,7 +52,8 @@ from fsd.runs.packing import random_packing
 from fsd.tensors import pack
 
 
-def one_point(N, phi, tol, threads, seed=1, plain=True):
+def one_point(N, phi, tol, threads, seed=1, plain=True, repeats=1):
+    """Build the operators and solve (cold start) ``repeats`` times; the fastest step."""
     x, p, box = random_packing(N, phi, seed=seed)
     Einf = np.zeros((3, 3))
     Einf[0, 1] = Einf[1, 0] = 0.5
@@ -57,32 +61,42 @@ def one_point(N, phi, tol, threads, seed=1, plain=True):
     Et = pack(Einf[None] + Es)
     F = np.zeros((N, 6))
     FarFieldMobility(x, box, tol=tol, threads=threads)  # compile / fill caches
-    t0 = time.perf_counter()
-    far = FarFieldMobility(x, box, tol=tol, threads=threads)
-    t1 = time.perf_counter()
-    near = NearField(x, box)
-    t2 = time.perf_counter()
-    solver = SaddlePointSolver(far, near)
-    t3 = time.perf_counter()
-    res = solver.solve(Et, F, tol=tol)
-    t4 = time.perf_counter()
-    row = {
-        "N": N,
-        "phi": phi,
-        "tol": tol,
-        "threads": threads,
-        "build_far_s": t1 - t0,
-        "build_near_s": t2 - t1,
-        "build_precond_s": t3 - t2,
-        "solve_s": t4 - t3,
-        "step_s": t4 - t0,
-        "iterations": res.iterations,
-        "far_share": solver.timings["far"] / (t4 - t3),
-        "near_share": solver.timings["near"] / (t4 - t3),
-        "precond_share": solver.timings["precond"] / (t4 - t3),
-        "iterations_plain": "",
-    }
+    row = None
+    for _ in range(max(1, repeats)):
+        t0 = time.perf_counter()
+        far = FarFieldMobility(x, box, tol=tol, threads=threads)
+        t1 = time.perf_counter()
+        near = NearField(x, box)
+        t2 = time.perf_counter()
+        solver = SaddlePointSolver(far, near)
+        t3 = time.perf_counter()
+        res = solver.solve(Et, F, tol=tol)
+        t4 = time.perf_counter()
+        if row is not None and t4 - t0 >= row["step_s"]:
+            continue
+        row = {
+            "N": N,
+            "phi": phi,
+            "tol": tol,
+            "threads": threads,
+            "repeats": max(1, repeats),
+            "build_far_s": t1 - t0,
+            "build_near_s": t2 - t1,
+            "build_precond_s": t3 - t2,
+            "solve_s": t4 - t3,
+            "step_s": t4 - t0,
+            "iterations": res.iterations,
+            "far_share": solver.timings["far"] / (t4 - t3),
+            "near_share": solver.timings["near"] / (t4 - t3),
+            "precond_share": solver.timings["precond"] / (t4 - t3),
+            "iterations_plain": "",
+            "modes": solver.modes,
+            "iterations_block": "",
+        }
     if plain:
+        row["iterations_block"] = (
+            SaddlePointSolver(far, near, long_wave=False).solve(Et, F, tol=tol).iterations
+        )
         try:
             row["iterations_plain"] = (
                 SaddlePointSolver(far, near, precondition=False).solve(Et, F, tol=tol).iterations
@@ -95,7 +109,7 @@ def one_point(N, phi, tol, threads, seed=1, plain=True):
 COLUMNS = [
     "N", "phi", "tol", "threads", "build_far_s", "build_near_s", "build_precond_s", "solve_s",
     "step_s", "iterations", "far_share", "near_share", "precond_share", "iterations_plain",
-    "peak_rss_mb", "base_rss_mb", "point_s",
+    "repeats", "modes", "iterations_block", "peak_rss_mb", "base_rss_mb", "point_s",
 ]  # fmt: skip
 
 
@@ -110,7 +124,10 @@ def child(args) -> None:
     numba.set_num_threads(args.threads)
     one_point(32, args.phi[0], args.tol, args.threads, plain=False)  # load the kernels
     base = _maxrss_mb()
-    row = one_point(args.N[0], args.phi[0], args.tol, args.threads, plain=not args.no_plain)
+    row = one_point(
+        args.N[0], args.phi[0], args.tol, args.threads, plain=not args.no_plain,
+        repeats=args.repeats,
+    )  # fmt: skip
     row.update(peak_rss_mb=_maxrss_mb(), base_rss_mb=base)
     print("ROW " + json.dumps(row), flush=True)
 
@@ -119,6 +136,7 @@ def run_point(N, phi, args):
     """Run one point in a subprocess; (row or None, wall seconds, error text)."""
     cmd = [sys.executable, str(Path(__file__).resolve()), "--child", "--N", str(N)]
     cmd += ["--phi", repr(phi), "--tol", repr(args.tol), "--threads", str(args.threads)]
+    cmd += ["--repeats", str(args.repeats)]
     if args.no_plain or N > 2048:
         cmd.append("--no-plain")
     t0 = time.perf_counter()
@@ -177,6 +195,10 @@ def main() -> None:
     ap.add_argument("--phi", type=float, nargs="+", default=[0.1, 0.2, 0.3, 0.4])
     ap.add_argument("--tol", type=float, default=1e-3)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument(
+        "--repeats", type=int, default=3,
+        help="build and solve this many times per point and keep the fastest step",
+    )  # fmt: skip
     ap.add_argument("--no-plain", action="store_true", help="skip the unpreconditioned solve")
     ap.add_argument(
         "--max-seconds", type=float, default=600.0,
@@ -197,7 +219,8 @@ def main() -> None:
     stopped: dict[float, str] = {}
     last: dict[float, dict] = {}
     head = (
-        f"{'N':>6} {'phi':>5} {'step s':>8} {'solve s':>8} {'it':>4} {'it0':>5} far near prec"
+        f"{'N':>6} {'phi':>5} {'step s':>8} {'solve s':>8} {'it':>4} {'it_b':>5} {'it0':>5}"
+        " far near prec"
         f" {'peak MB':>8}"
     )
     print(head)
@@ -220,8 +243,9 @@ def main() -> None:
             last[phi] = r
             print(
                 f"{N:6d} {phi:5.2f} {r['step_s']:8.3f} {r['solve_s']:8.3f} {r['iterations']:4d} "
-                f"{str(r['iterations_plain']):>5} {r['far_share']:.2f} {r['near_share']:.2f} "
-                f"{r['precond_share']:.2f} {r['peak_rss_mb']:8.0f}",
+                f"{str(r['iterations_block']):>5} {str(r['iterations_plain']):>5} "
+                f"{r['far_share']:.2f} {r['near_share']:.2f} {r['precond_share']:.2f} "
+                f"{r['peak_rss_mb']:8.0f}",
                 flush=True,
             )
             if wall > args.max_seconds:

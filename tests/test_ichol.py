@@ -35,6 +35,22 @@ def test_no_fill_pattern_is_exact_cholesky():
     assert np.allclose(ic.solve(b), np.linalg.solve(A.toarray(), b), rtol=1e-12)
 
 
+def test_many_right_hand_sides_at_once():
+    """solve on an (n, m) block: each column is the exact Cholesky solve (a
+    tridiagonal matrix has no fill) and matches the one-vector solve."""
+    n = 50
+    main = 4.0 + np.arange(n) * 0.01
+    A = sp.diags([-np.ones(n - 1), main, -np.ones(n - 1)], [-1, 0, 1], format="csr")
+    ic = IncompleteCholesky(A)
+    B = np.random.default_rng(3).standard_normal((n, 7))
+    X = ic.solve(B)
+    assert X.shape == (n, 7)
+    assert np.allclose(X, np.linalg.solve(A.toarray(), B), rtol=1e-12)
+    assert np.array_equal(X[:, 4], ic.solve(B[:, 4]))
+    with pytest.raises(ValueError, match="must be"):
+        ic.solve(np.ones(n + 1))
+
+
 def test_failed_pivot_raises_the_shift():
     # symmetric, positive diagonal, indefinite: IC(0) must shift the diagonal
     A = sp.csr_matrix(np.array([[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]))

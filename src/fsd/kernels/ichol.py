@@ -51,17 +51,30 @@ def ic0(indptr, indices, data):
 
 @njit(cache=True)
 def solve_llt(indptr, indices, val, b):
-    """x with L Lᵀ x = b for the CSR factor L (diagonal last in each row)."""
+    """x with L Lᵀ x = b for the CSR factor L (diagonal last in each row).
+
+    ``b`` is (n, m): m right-hand sides at once, so that L is read once for all
+    of them (the long-wave preconditioner solves for dozens of columns).
+    """
     n = indptr.shape[0] - 1
+    m = b.shape[1]
     y = b.copy()
     for i in range(n):  # L y = b
-        s = y[i]
         for p in range(indptr[i], indptr[i + 1] - 1):
-            s -= val[p] * y[indices[p]]
-        y[i] = s / val[indptr[i + 1] - 1]
+            v = val[p]
+            k = indices[p]
+            for c in range(m):
+                y[i, c] -= v * y[k, c]
+        d = val[indptr[i + 1] - 1]
+        for c in range(m):
+            y[i, c] /= d
     for i in range(n - 1, -1, -1):  # Lᵀ x = y, column-oriented
-        y[i] /= val[indptr[i + 1] - 1]
-        yi = y[i]
+        d = val[indptr[i + 1] - 1]
+        for c in range(m):
+            y[i, c] /= d
         for p in range(indptr[i], indptr[i + 1] - 1):
-            y[indices[p]] -= val[p] * yi
+            v = val[p]
+            k = indices[p]
+            for c in range(m):
+                y[k, c] -= v * y[i, c]
     return y

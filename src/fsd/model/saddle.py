@@ -16,10 +16,23 @@ is the far-field (``"farfield"``) level.
 
 GMRES (``fsd.model.gmres``) is right-preconditioned by
 
-    P = [[Â, −Σᵀ], [0, Ŝ]],   Â = isolated-sphere mobility (1, 3/4, 9/10),
-    Ŝ = R_lub,FU(r < 2.1) + Σ Â⁻¹ Σᵀ,
+    P = [[Â, −Σᵀ], [0, Ŝ]],   Ŝ = R_lub,FU(r < 2.1) + Σ Â⁻¹ Σᵀ,
 
-with Ŝ⁻¹ applied by incomplete Cholesky (Fiore & Swan, JFM 2019, §3).
+(Fiore & Swan, JFM 2019, §3), where Â approximates M∞ by the isolated-sphere
+mobility D = (1, 3/4, 9/10) per slot plus, on the force slots, the long-wave
+modes of the periodic Stokeslet, Â = D + U C Uᵀ (``fsd.operators.longwave``).
+Both inverses follow from the Woodbury identity with a low-rank (r × r)
+solve: with A = R_lub,FU(r < 2.1) + Σ D⁻¹ Σᵀ, applied by incomplete Cholesky,
+and Ũ = Σ D⁻¹ U (U on the force slots, where D = 1),
+
+    Â⁻¹ = D⁻¹ − D⁻¹ U W Uᵀ D⁻¹,          W = (C⁻¹ + Uᵀ D⁻¹ U)⁻¹,
+    Ŝ   = A − Ũ W Ũᵀ,
+    Ŝ⁻¹ = A⁻¹ + Z Q⁻¹ Zᵀ,  Z = A⁻¹ Ũ,   Q = W⁻¹ − Ũᵀ Z.
+
+With the identity alone for Â (``long_wave=False``) the iterations grow as
+the smallest wave number falls, ~N^{1/3}: at φ = 0.4, tolerance 1e-3, from 26
+at N = 256 to 50 at N = 4096; with the default modes 21 and 24
+(bench/bench_solve.py).
 """
 
 from __future__ import annotations
@@ -31,6 +44,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..operators.ichol import IncompleteCholesky
+from ..operators.longwave import long_wave_modes
 from .gmres import gmres
 
 _BLAS = None
@@ -80,7 +94,20 @@ class SaddleSolution:
 class SaddlePointSolver:
     """Build once per configuration, solve for any right-hand side."""
 
-    def __init__(self, far, near=None, *, precondition: bool = True, r_precond: float = 2.1):
+    def __init__(
+        self,
+        far,
+        near=None,
+        *,
+        precondition: bool = True,
+        r_precond: float = 2.1,
+        long_wave: bool = True,
+        min_eigenvalue: float = 5.0,
+        nmax: int = 2,
+    ):
+        """``long_wave``: add to Â the long-wave modes whose eigenvalue is at least
+        ``min_eigenvalue`` times the self mobility, with |n|∞ ≤ ``nmax``
+        (``fsd.operators.longwave.long_wave_modes``)."""
         self.far = far
         self.near = near
         self.n = n = far.n
@@ -95,6 +122,29 @@ class SaddlePointSolver:
         self._ahat_inv = 1.0 / np.tile(SELF_MOBILITY, n)
         #: seconds spent in each stage since construction (far, near, precond)
         self.timings = {"far": 0.0, "near": 0.0, "precond": 0.0}
+        self.modes = 0  # long-wave columns in the preconditioner
+        if precondition and long_wave:
+            self._long_wave(far.positions, far.box, min_eigenvalue, nmax)
+
+    def _long_wave(self, x, box, min_eigenvalue, nmax):
+        """The Woodbury factors of the module docstring."""
+        U, C = long_wave_modes(x, box, min_eigenvalue=min_eigenvalue, nmax=nmax)
+        n, r = self.n, C.shape[0]
+        if r == 0:
+            return
+        assert np.all(SELF_MOBILITY[:3] == 1.0)  # D = 1 on the force slots
+        Uf = U.reshape(3 * n, r)
+        Ut = np.zeros((n, 6, r))  # Ũ: U on the velocity slots
+        Ut[:, :3, :] = U
+        Z = self._schur.solve(Ut.reshape(6 * n, r))
+        Zf = Z.reshape(n, 6, r)[:, :3, :].reshape(3 * n, r)
+        Winv = np.diag(1.0 / C) + Uf.T @ Uf
+        self._Uf = Uf
+        self._W = np.linalg.inv(Winv)
+        self._Z = Z
+        # Q = W⁻¹ − Ũᵀ Z = C⁻¹ + Ũᵀ (Ũ − Z): Ũ is nonzero on the force slots only
+        self._Qinv = np.linalg.inv(np.diag(1.0 / C) + Uf.T @ (Uf - Zf))
+        self.modes = r
 
     # -- the operator --------------------------------------------------------
     def _split(self, z):
@@ -118,12 +168,19 @@ class SaddlePointSolver:
         """P⁻¹ r (upper block triangular, see module docstring)."""
         t0 = time.perf_counter()
         r1, r2 = self._split(np.asarray(r, dtype=np.float64))
-        y2 = self._schur.solve(r2.ravel()).reshape(self.n, 6)
+        y2 = self._schur.solve(r2.ravel())
+        if self.modes:
+            y2f = y2.reshape(self.n, 6)[:, :3].reshape(-1)
+            y2 += self._Z @ (self._Qinv @ (self._Uf.T @ y2f))
+        y2 = y2.reshape(self.n, 6)
         t = r1.copy()
         t[:, :6] += y2
-        y1 = t.ravel() * self._ahat_inv
+        t = t * self._ahat_inv.reshape(self.n, 11)
+        if self.modes:
+            f = t[:, :3].reshape(-1)
+            t[:, :3] -= (self._Uf @ (self._W @ (self._Uf.T @ f))).reshape(self.n, 3)
         self.timings["precond"] += time.perf_counter() - t0
-        return np.concatenate([y1, y2.ravel()])
+        return np.concatenate([t.ravel(), y2.ravel()])
 
     def rhs(self, E_tilde, F_ext):
         """Right-hand side for packed strains Ẽ (N,5) and forces/torques (N,6)."""

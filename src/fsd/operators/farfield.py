@@ -260,6 +260,7 @@ class FarFieldMobility:
         if not 0 < tol < 1:
             raise ValueError(f"FarFieldMobility: tol must be in (0, 1), got {tol}")
         self.box = box
+        self.positions = x.copy()
         self.n = x.shape[0]
         self.threads = int(threads)
         if xi is None:

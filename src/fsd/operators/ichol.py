@@ -3,7 +3,8 @@
 ``IncompleteCholesky(A)`` orders the symmetric positive (semi)definite sparse
 matrix A by reverse Cuthill–McKee, factors it by IC(0), and, when a pivot is
 not positive, retries on A + α diag(A) with α raised tenfold each time
-(physics.md §4; Fiore & Swan, JFM 2019).  ``solve(b)`` applies (L Lᵀ)⁻¹.
+(physics.md §4; Fiore & Swan, JFM 2019).  ``solve(b)`` applies (L Lᵀ)⁻¹ to a
+vector or to the columns of a matrix.
 """
 
 from __future__ import annotations
@@ -66,6 +67,10 @@ class IncompleteCholesky:
         return sp.csr_matrix((self._val, self._indices, self._indptr), shape=(self.n, self.n))
 
     def solve(self, b) -> np.ndarray:
+        """(L Lᵀ)⁻¹ b for b of shape (n,) or (n, m) (m right-hand sides at once)."""
         b = np.asarray(b, dtype=np.float64)
-        y = solve_llt(self._indptr, self._indices, self._val, np.ascontiguousarray(b[self.perm]))
-        return y[self._inv]
+        if b.ndim not in (1, 2) or b.shape[0] != self.n:
+            raise ValueError(f"IncompleteCholesky.solve: b must be ({self.n},) or ({self.n}, m)")
+        cols = np.ascontiguousarray(b[self.perm].reshape(self.n, -1))
+        y = solve_llt(self._indptr, self._indices, self._val, cols)[self._inv]
+        return y.reshape(b.shape)
