@@ -27,7 +27,8 @@ and Ũ = Σ D⁻¹ U (U on the force slots, where D = 1),
 
     Â⁻¹ = D⁻¹ − D⁻¹ U W Uᵀ D⁻¹,          W = (C⁻¹ + Uᵀ D⁻¹ U)⁻¹,
     Ŝ   = A − Ũ W Ũᵀ,
-    Ŝ⁻¹ = A⁻¹ + Z Q⁻¹ Zᵀ,  Z = A⁻¹ Ũ,   Q = W⁻¹ − Ũᵀ Z.
+    Ŝ⁻¹ = A⁻¹ + Z Q⁻¹ Zᵀ = A⁻¹ (I + Ũ Q⁻¹ Ũᵀ A⁻¹),
+    Z = A⁻¹ Ũ,   Q = W⁻¹ − Ũᵀ Z.
 
 With the identity alone for Â (``long_wave=False``) the iterations grow as
 the smallest wave number falls, ~N^{1/3}: at φ = 0.4, tolerance 1e-3, from 26
@@ -44,7 +45,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..operators.ichol import IncompleteCholesky
-from ..operators.longwave import long_wave_modes
+from ..operators.longwave import long_wave_basis
 from .gmres import gmres
 
 _BLAS = None
@@ -126,24 +127,31 @@ class SaddlePointSolver:
         if precondition and long_wave:
             self._long_wave(far.positions, far.box, min_eigenvalue, nmax)
 
-    def _long_wave(self, x, box, min_eigenvalue, nmax):
-        """The Woodbury factors of the module docstring."""
-        U, C = long_wave_modes(x, box, min_eigenvalue=min_eigenvalue, nmax=nmax)
-        n, r = self.n, C.shape[0]
+    def _long_wave(self, x, box, min_eigenvalue, nmax, block=64):
+        """The Woodbury factors of the module docstring.
+
+        Z = A⁻¹ Ũ is needed only through Ũᵀ Z, built here in blocks of columns;
+        the preconditioner applies A⁻¹ Ũ as a second incomplete-Cholesky solve
+        instead of storing Z (6N × r: 90 MB at N = 8192, read once per
+        iteration).
+        """
+        basis = long_wave_basis(x, box, min_eigenvalue=min_eigenvalue, nmax=nmax)
+        n, r = self.n, basis.r
         if r == 0:
             return
         assert np.all(SELF_MOBILITY[:3] == 1.0)  # D = 1 on the force slots
-        Uf = U.reshape(3 * n, r)
-        Ut = np.zeros((n, 6, r))  # Ũ: U on the velocity slots
-        Ut[:, :3, :] = U
-        Z = self._schur.solve(Ut.reshape(6 * n, r))
-        Zf = Z.reshape(n, 6, r)[:, :3, :].reshape(3 * n, r)
-        Winv = np.diag(1.0 / C) + Uf.T @ Uf
-        self._Uf = Uf
+        U = basis.dense()
+        UtZ = np.empty((r, r))
+        for c0 in range(0, r, block):
+            c1 = min(r, c0 + block)
+            Ut = np.zeros((n, 6, c1 - c0))  # Ũ: U on the velocity slots
+            Ut[:, :3, :] = U[:, :, c0:c1]
+            Z = self._schur.solve(Ut.reshape(6 * n, c1 - c0)).reshape(n, 6, c1 - c0)
+            UtZ[:, c0:c1] = basis.project_columns(Z[:, :3, :])
+        Winv = np.diag(1.0 / basis.C) + basis.gram()
+        self._basis = basis
         self._W = np.linalg.inv(Winv)
-        self._Z = Z
-        # Q = W⁻¹ − Ũᵀ Z = C⁻¹ + Ũᵀ (Ũ − Z): Ũ is nonzero on the force slots only
-        self._Qinv = np.linalg.inv(np.diag(1.0 / C) + Uf.T @ (Uf - Zf))
+        self._Qinv = np.linalg.inv(Winv - 0.5 * (UtZ + UtZ.T))  # Q = W⁻¹ − Ũᵀ Z
         self.modes = r
 
     # -- the operator --------------------------------------------------------
@@ -168,17 +176,17 @@ class SaddlePointSolver:
         """P⁻¹ r (upper block triangular, see module docstring)."""
         t0 = time.perf_counter()
         r1, r2 = self._split(np.asarray(r, dtype=np.float64))
-        y2 = self._schur.solve(r2.ravel())
-        if self.modes:
-            y2f = y2.reshape(self.n, 6)[:, :3].reshape(-1)
-            y2 += self._Z @ (self._Qinv @ (self._Uf.T @ y2f))
-        y2 = y2.reshape(self.n, 6)
+        y2 = self._schur.solve(r2.ravel()).reshape(self.n, 6)
+        if self.modes:  # Ŝ⁻¹ r2 = A⁻¹ (r2 + Ũ Q⁻¹ Ũᵀ A⁻¹ r2)
+            q = self._Qinv @ self._basis.project(y2[:, :3])
+            w = np.zeros((self.n, 6))
+            w[:, :3] = self._basis.expand(q)
+            y2 = y2 + self._schur.solve(w.ravel()).reshape(self.n, 6)
         t = r1.copy()
         t[:, :6] += y2
         t = t * self._ahat_inv.reshape(self.n, 11)
-        if self.modes:
-            f = t[:, :3].reshape(-1)
-            t[:, :3] -= (self._Uf @ (self._W @ (self._Uf.T @ f))).reshape(self.n, 3)
+        if self.modes:  # Â⁻¹ = D⁻¹ − D⁻¹ U W Uᵀ D⁻¹, D = 1 on the force slots
+            t[:, :3] -= self._basis.expand(self._W @ self._basis.project(t[:, :3]))
         self.timings["precond"] += time.perf_counter() - t0
         return np.concatenate([t.ravel(), y2.ravel()])
 

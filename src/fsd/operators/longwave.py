@@ -65,15 +65,69 @@ def _transverse(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return e1, np.cross(kh, e1)
 
 
-def long_wave_modes(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2):
-    """The modes and coefficients of the long-wave mobility U C Uᵀ.
+class LongWaveBasis:
+    """The columns U (N, 3, r) of the long-wave modes, kept factored.
+
+    Column 4m + 2a + b is T_a(k_m·x) e_b(k_m), with T = (cos, sin) and e_b the
+    two transverse unit vectors of k_m.  Products with U and Uᵀ go through
+    the (N, 2 nk) table of cosines and sines, a sixth of the memory of U:
+    the preconditioner applies them at every GMRES iteration.
+    """
+
+    def __init__(self, x, ks: np.ndarray, coef: np.ndarray):
+        x = np.asarray(x, dtype=np.float64).reshape(-1, 3)
+        self.n = x.shape[0]
+        self.nk = nk = ks.shape[0]
+        self.r = 4 * nk
+        self.k = ks
+        #: C per column
+        self.C = np.repeat(np.asarray(coef, dtype=np.float64), 4)
+        phase = x @ ks.T  # (N, nk)
+        self._T = np.ascontiguousarray(np.stack([np.cos(phase), np.sin(phase)], axis=-1))
+        self._T2 = self._T.reshape(self.n, 2 * nk)
+        E = np.empty((nk, 2, 3))
+        for m, k in enumerate(ks):
+            E[m, 0], E[m, 1] = _transverse(k)
+        self._E = E
+
+    def dense(self) -> np.ndarray:
+        """U as an (N, 3, r) array."""
+        U = self._T[:, :, :, None, None] * self._E[None, :, None, :, :]  # (N, nk, 2, 2, 3)
+        return np.ascontiguousarray(U.transpose(0, 4, 1, 2, 3).reshape(self.n, 3, self.r))
+
+    def project(self, f) -> np.ndarray:
+        """Uᵀ f for forces f (N, 3): (r,)."""
+        G = (self._T2.T @ np.asarray(f).reshape(self.n, 3)).reshape(self.nk, 2, 3)
+        return np.einsum("mad,mbd->mab", G, self._E).reshape(self.r)
+
+    def expand(self, c) -> np.ndarray:
+        """U c for coefficients c (r,): forces (N, 3)."""
+        v = np.einsum("mab,mbd->mad", np.asarray(c).reshape(self.nk, 2, 2), self._E)
+        return self._T2 @ v.reshape(2 * self.nk, 3)
+
+    def gram(self) -> np.ndarray:
+        """Uᵀ U (r, r)."""
+        TT = (self._T2.T @ self._T2).reshape(self.nk, 2, self.nk, 2)
+        EE = np.einsum("mbd,nqd->mbnq", self._E, self._E)
+        return np.einsum("manc,mbnq->mabncq", TT, EE).reshape(self.r, self.r)
+
+    def project_columns(self, F) -> np.ndarray:
+        """Uᵀ F for a block of force columns F (N, 3, c): (r, c)."""
+        F = np.asarray(F)
+        c = F.shape[2]
+        P = (self._T2.T @ F.reshape(self.n, 3 * c)).reshape(self.nk, 2, 3, c)
+        return np.einsum("mbd,madc->mabc", self._E, P).reshape(self.r, c)
+
+
+def long_wave_basis(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2) -> LongWaveBasis:
+    """The long-wave modes of the periodic mobility, U C Uᵀ.
 
     The wave vectors are those with λ(k) ≥ ``min_eigenvalue`` (the modes that
     dominate the self term; their number grows with the box volume) and
-    |n|∞ ≤ ``nmax`` (which caps it).  Returns ``U`` (N, 3, r), the force-slot
-    columns, and ``C`` (r,), r four times the number of wave vectors: the
-    mobility of forces F (N, 3) is approximately F + U C Uᵀ F for the smooth
-    part of F (isolated-sphere self term plus these modes).
+    |n|∞ ≤ ``nmax`` (which caps it); r is four times their number (none in a
+    small box).  The mobility of forces F (N, 3) is approximately
+    F + U C Uᵀ F for the smooth part of F (isolated-sphere self term plus
+    these modes).
     """
     x = np.asarray(x, dtype=np.float64).reshape(-1, 3)
     if not min_eigenvalue > 0:
@@ -85,16 +139,12 @@ def long_wave_modes(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if mode_eigenvalue(mid, density) >= min_eigenvalue else (lo, mid)
     ks = wave_vectors(box, kmax=lo, nmax=nmax)
-    nk = ks.shape[0]
-    if nk == 0:  # a small box: no mode reaches the bound
-        return np.zeros((x.shape[0], 3, 0)), np.zeros(0)
     kk = np.linalg.norm(ks, axis=1)
     coef = 2.0 * INV_ETA * (np.sin(kk) / kk) ** 2 / (box.volume * kk * kk)
-    e1, e2 = (np.array(v).reshape(nk, 3) for v in zip(*(_transverse(k) for k in ks)))
-    phase = x @ ks.T  # (N, nk)
-    cos, sin = np.cos(phase), np.sin(phase)
-    # column 4m + q of wave vector m: (cos e1, cos e2, sin e1, sin e2)
-    f = np.stack([cos, cos, sin, sin], axis=-1)  # (N, nk, 4)
-    e = np.stack([e1, e2, e1, e2], axis=-1).transpose(1, 0, 2)  # (3, nk, 4)
-    U = (f[:, None, :, :] * e[None, :, :, :]).reshape(x.shape[0], 3, 4 * nk)
-    return U, np.repeat(coef, 4)
+    return LongWaveBasis(x, ks, coef)
+
+
+def long_wave_modes(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2):
+    """``long_wave_basis`` as dense arrays: U (N, 3, r) and C (r,)."""
+    basis = long_wave_basis(x, box, min_eigenvalue=min_eigenvalue, nmax=nmax)
+    return basis.dense(), basis.C
