@@ -110,8 +110,9 @@ class _Exact:
     def __init__(self, A):
         self.A = A
 
-    def solve(self, b):
-        return np.linalg.solve(self.A, b)
+    def solve(self, b, rows=None):
+        x = np.linalg.solve(self.A, b)
+        return x if rows is None else x[rows]
 
 
 @pytest.mark.parametrize("with_near", [False, True])

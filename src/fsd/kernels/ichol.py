@@ -54,7 +54,8 @@ def solve_llt(indptr, indices, val, b):
     """x with L Lᵀ x = b for the CSR factor L (diagonal last in each row).
 
     ``b`` is (n, m): m right-hand sides at once, so that L is read once for all
-    of them (the long-wave preconditioner solves for dozens of columns).
+    of them.  Keep m small (``IncompleteCholesky.solve`` passes at most
+    ``COLUMNS_PER_SWEEP``): each sweep walks all n rows of y.
     """
     n = indptr.shape[0] - 1
     m = b.shape[1]
@@ -78,3 +79,10 @@ def solve_llt(indptr, indices, val, b):
             for c in range(m):
                 y[k, c] -= v * y[i, c]
     return y
+
+
+#: right-hand sides per call of ``solve_llt``: a call walks all n rows of its
+#: block, which should stay in cache (n × 16 × 8 bytes: 12.6 MB at N = 16384).
+#: Measured at N = 16384 (6N = 98304 rows): 0.30 ms per column in blocks of
+#: 16, 0.34 in 32, 0.64 in 64 and 0.63 in 128.
+COLUMNS_PER_SWEEP = 16

@@ -127,7 +127,7 @@ class SaddlePointSolver:
         if precondition and long_wave:
             self._long_wave(far.positions, far.box, min_eigenvalue, nmax)
 
-    def _long_wave(self, x, box, min_eigenvalue, nmax, block=64):
+    def _long_wave(self, x, box, min_eigenvalue, nmax, block=128):
         """The Woodbury factors of the module docstring.
 
         Z = A⁻¹ Ũ is needed only through Ũᵀ Z, built here in blocks of columns;
@@ -142,12 +142,13 @@ class SaddlePointSolver:
         assert np.all(SELF_MOBILITY[:3] == 1.0)  # D = 1 on the force slots
         U = basis.dense()
         UtZ = np.empty((r, r))
+        force_rows = (6 * np.arange(n)[:, None] + np.arange(3)[None, :]).ravel()
         for c0 in range(0, r, block):
             c1 = min(r, c0 + block)
             Ut = np.zeros((n, 6, c1 - c0))  # Ũ: U on the velocity slots
             Ut[:, :3, :] = U[:, :, c0:c1]
-            Z = self._schur.solve(Ut.reshape(6 * n, c1 - c0)).reshape(n, 6, c1 - c0)
-            UtZ[:, c0:c1] = basis.project_columns(Z[:, :3, :])
+            Zf = self._schur.solve(Ut.reshape(6 * n, c1 - c0), rows=force_rows)
+            UtZ[:, c0:c1] = basis.project_columns(Zf.reshape(n, 3, c1 - c0))
         Winv = np.diag(1.0 / basis.C) + basis.gram()
         self._basis = basis
         self._W = np.linalg.inv(Winv)

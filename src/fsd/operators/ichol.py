@@ -13,7 +13,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-from ..kernels.ichol import ic0, solve_llt
+from ..kernels.ichol import COLUMNS_PER_SWEEP, ic0, solve_llt
 
 
 class FactorizationError(RuntimeError):
@@ -66,11 +66,20 @@ class IncompleteCholesky:
         """The factor in the permuted ordering."""
         return sp.csr_matrix((self._val, self._indices, self._indptr), shape=(self.n, self.n))
 
-    def solve(self, b) -> np.ndarray:
-        """(L Lᵀ)⁻¹ b for b of shape (n,) or (n, m) (m right-hand sides at once)."""
+    def solve(self, b, rows=None) -> np.ndarray:
+        """(L Lᵀ)⁻¹ b for b of shape (n,) or (n, m) (m right-hand sides at once).
+
+        ``rows``: return only these rows of the result (saves moving the rest
+        back from the fill-reducing order).
+        """
         b = np.asarray(b, dtype=np.float64)
         if b.ndim not in (1, 2) or b.shape[0] != self.n:
             raise ValueError(f"IncompleteCholesky.solve: b must be ({self.n},) or ({self.n}, m)")
-        cols = np.ascontiguousarray(b[self.perm].reshape(self.n, -1))
-        y = solve_llt(self._indptr, self._indices, self._val, cols)[self._inv]
-        return y.reshape(b.shape)
+        cols = b[self.perm].reshape(self.n, -1)
+        back = self._inv if rows is None else self._inv[rows]
+        out = np.empty((len(back), cols.shape[1]))
+        for c0 in range(0, cols.shape[1], COLUMNS_PER_SWEEP):
+            c1 = min(cols.shape[1], c0 + COLUMNS_PER_SWEEP)
+            blk = np.ascontiguousarray(cols[:, c0:c1])
+            out[:, c0:c1] = solve_llt(self._indptr, self._indices, self._val, blk)[back]
+        return out.reshape((len(back),) + b.shape[1:])
