@@ -229,7 +229,7 @@ def machine():
     return f"{cpu}, {os.cpu_count()} logical cores, {platform.system()} {platform.release()}"
 
 
-def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap):
+def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap, threads=1):
     from fsd.model.solve import solve
     from fsd.runs.packing import random_packing
 
@@ -243,7 +243,7 @@ def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap):
 
     def fsd_step():
         t0 = time.perf_counter()
-        sol = solve(x, box, shear_rate=1.0, model="fsd", tol=tol)
+        sol = solve(x, box, shear_rate=1.0, model="fsd", tol=tol, threads=threads)
         return time.perf_counter() - t0, sol
 
     _, sol = fsd_step()  # warm-up (numba, FFTW plans)
@@ -325,14 +325,15 @@ DIFFERENCES = """\
   h = 1e-4 (ResTable_min).
 - Resistance tables: fsd's own two-sphere tables (src/fsd/data/two_sphere_resistance);
   JFSD's ResTableDist/ResTableVals.npy (from the sdist), log-spaced, dr = 0.004305.
-- Preconditioner: fsd right-preconditions with the isolated-sphere mobility and an
-  incomplete Cholesky of R_lub,FU(s < 2.1) + Σ Â⁻¹ Σᵀ; JFSD solves the same kind of
+- Preconditioner: fsd right-preconditions with the isolated-sphere mobility plus the
+  long-wave modes of the periodic Stokeslet, and an incomplete Cholesky of
+  R_lub,FU(s < 2.1) + Σ D⁻¹ Σᵀ (``fsd.model.saddle``); JFSD solves the same kind of
   sparse R_FU(s < 2.1) + diag(1, 4/3) system with an inner CG (tol 1e-3) at every apply.
 - Interparticle forces: none in fsd. JFSD always adds a stiff hard-sphere repulsion for
   centre distances < 2.002 (k = 2500.84/Δt); the packing uses a minimum gap so that it is
   exactly zero here, and interaction_strength = 0, friction_coefficient = 0.
-- Threads: JFSD/XLA uses all cores (its default); fsd `solve` uses threads=1 for FFTW and
-  one BLAS thread, numba at NUMBA_NUM_THREADS.
+- Threads: JFSD/XLA uses all cores (its default); fsd `solve` uses ``--threads`` (default:
+  all cores) for FFTW and its numba kernels, one BLAS thread.
 - A JFSD step also rebuilds its neighbour lists, the scipy preconditioner matrix and
   moves the particles; a fsd "step" here is operator construction + one solve.
 """
@@ -449,6 +450,10 @@ def main():
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--jfsd-steps", type=int, default=5, help="extra JFSD steps per timing")
     ap.add_argument(
+        "--threads", type=int, default=os.cpu_count() or 1,
+        help="fsd threads (FFTW and numba); JFSD's XLA uses every core",
+    )  # fmt: skip
+    ap.add_argument(
         "--gap",
         type=float,
         default=0.01,
@@ -470,8 +475,15 @@ def main():
                 try:
                     rows.append(
                         bench_size(
-                            n, args.phi, args.tol, args.repeats, args.jfsd_steps, jfsd, args.gap
-                        )
+                            n,
+                            args.phi,
+                            args.tol,
+                            args.repeats,
+                            args.jfsd_steps,
+                            jfsd,
+                            args.gap,
+                            threads=args.threads,
+                        )  # fmt: skip
                     )
                 except Exception as exc:  # report, do not hide
                     rows.append({"N": n, "error": f"{type(exc).__name__}: {exc}"[-1500:]})

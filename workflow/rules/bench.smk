@@ -141,7 +141,7 @@ rule bench_peers:
         "../envs/fsd.yaml"
     shell:
         "NUMBA_NUM_THREADS={threads} OMP_NUM_THREADS={threads} '{params.python}' "
-        "{input.script} {params.args} > {log} 2>&1"
+        "{input.script} --threads {threads} {params.args} > {log} 2>&1"
 
 
 rule fig_speed_accuracy:
