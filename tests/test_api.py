@@ -1,10 +1,12 @@
 """The public API of architecture.md is importable from the top-level package."""
 
+import json
 import os
 import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import fsd
 
@@ -36,14 +38,22 @@ def test_analysis_subpackage():
     assert hasattr(fsd.analysis, "block_average")
 
 
-def _wait_policy(env):
-    code = "import os, fsd; print(os.environ['OMP_WAIT_POLICY'])"
+def _settings(env):
+    code = "import json, os, fsd; print(json.dumps([os.environ['OMP_WAIT_POLICY'], fsd._process.applied]))"
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-    return out.stdout.strip()
+    return json.loads(out.stdout)
 
 
 def test_import_sets_passive_openmp_waiting_unless_the_user_chose():
     env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
-    assert _wait_policy(env) == "PASSIVE"
-    assert _wait_policy({**env, "OMP_WAIT_POLICY": "ACTIVE"}) == "ACTIVE"
+    policy, applied = _settings(env)
+    assert policy == applied["OMP_WAIT_POLICY"] == "PASSIVE"
+    assert _settings({**env, "OMP_WAIT_POLICY": "ACTIVE"})[0] == "ACTIVE"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc only")
+def test_import_keeps_freed_heap_unless_the_user_chose():
+    env = {k: v for k, v in os.environ.items() if k != "MALLOC_TOP_PAD_"}
+    assert _settings(env)[1]["M_TOP_PAD"] == 1 << 30
+    assert _settings({**env, "MALLOC_TOP_PAD_": "131072"})[1]["M_TOP_PAD"] is None

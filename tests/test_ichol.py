@@ -49,6 +49,13 @@ def test_many_right_hand_sides_at_once():
     assert np.array_equal(X[:, 4], ic.solve(B[:, 4]))
     with pytest.raises(ValueError, match="must be"):
         ic.solve(np.ones(n + 1))
+    # in the factor's own ordering: the same solution, rows at ``position``
+    at = ic.position
+    Bp = np.empty_like(B)
+    Bp[at] = B
+    assert np.allclose(ic.solve_in_order(Bp)[at], X, rtol=1e-12)
+    rows = np.array([3, 0, 17])
+    assert np.allclose(ic.solve(B, rows=rows), X[rows], rtol=1e-12)
 
 
 def test_failed_pivot_raises_the_shift():

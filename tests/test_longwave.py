@@ -109,10 +109,13 @@ class _Exact:
 
     def __init__(self, A):
         self.A = A
+        self.position = np.arange(A.shape[0])
 
     def solve(self, b, rows=None):
         x = np.linalg.solve(self.A, b)
         return x if rows is None else x[rows]
+
+    solve_in_order = solve
 
 
 @pytest.mark.parametrize("with_near", [False, True])

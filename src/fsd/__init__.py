@@ -7,21 +7,11 @@ Public entry points (architecture.md): ``Box``, ``mobility``,
 on first use, so ``import fsd`` stays quick.
 """
 
-import os
 from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
-# Two OpenMP runtimes share the cores: numba's threading layer and the one
-# pyFFTW bundles.  With the default wait policy each one's idle threads spin
-# after a parallel region and take the core the other runtime (or the serial
-# code between regions) needs: on two cores one threaded far-field apply at
-# N = 1024 took a median 8.0 ms against 5.0 ms with passive waiting, and one
-# FSD solve 0.40-0.54 s against 0.23-0.29 s (bench/bench_solve.py).  Both
-# runtimes read the variable when they load, so it is set before either; a
-# value the user set wins.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-
-from .box import Box, PairList  # noqa: E402
+from . import _process  # noqa: F401  (first: OpenMP and malloc settings)
+from .box import Box, PairList
 
 try:
     __version__ = version("fsd")

@@ -44,6 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from ..kernels.ichol import COLUMNS_PER_SWEEP
 from ..operators.ichol import IncompleteCholesky
 from ..operators.longwave import long_wave_basis
 from .gmres import gmres
@@ -127,28 +128,31 @@ class SaddlePointSolver:
         if precondition and long_wave:
             self._long_wave(far.positions, far.box, min_eigenvalue, nmax)
 
-    def _long_wave(self, x, box, min_eigenvalue, nmax, block=128):
+    def _long_wave(self, x, box, min_eigenvalue, nmax):
         """The Woodbury factors of the module docstring.
 
-        Z = A⁻¹ Ũ is needed only through Ũᵀ Z, built here in blocks of columns;
-        the preconditioner applies A⁻¹ Ũ as a second incomplete-Cholesky solve
-        instead of storing Z (6N × r: 90 MB at N = 8192, read once per
-        iteration).
+        Z = A⁻¹ Ũ is needed only through Ũᵀ Z, built here a few wave vectors
+        at a time, directly in the incomplete-Cholesky ordering (Ũ is zero
+        off the force rows); the preconditioner applies A⁻¹ Ũ as a second
+        solve instead of storing Z (6N × r: 90 MB at N = 8192).
         """
         basis = long_wave_basis(x, box, min_eigenvalue=min_eigenvalue, nmax=nmax)
         n, r = self.n, basis.r
         if r == 0:
             return
         assert np.all(SELF_MOBILITY[:3] == 1.0)  # D = 1 on the force slots
-        U = basis.dense()
-        UtZ = np.empty((r, r))
+        ic = self._schur
         force_rows = (6 * np.arange(n)[:, None] + np.arange(3)[None, :]).ravel()
-        for c0 in range(0, r, block):
-            c1 = min(r, c0 + block)
-            Ut = np.zeros((n, 6, c1 - c0))  # Ũ: U on the velocity slots
-            Ut[:, :3, :] = U[:, :, c0:c1]
-            Zf = self._schur.solve(Ut.reshape(6 * n, c1 - c0), rows=force_rows)
-            UtZ[:, c0:c1] = basis.project_columns(Zf.reshape(n, 3, c1 - c0))
+        at = ic.position[force_rows]  # where the force rows sit in the IC order
+        UtZ = np.empty((r, r))
+        step = max(1, COLUMNS_PER_SWEEP // 4)  # wave vectors per block (4 columns each)
+        for m0 in range(0, basis.nk, step):
+            m1 = min(basis.nk, m0 + step)
+            c = 4 * (m1 - m0)
+            B = np.zeros((6 * n, c))
+            B[at] = basis.dense(m0, m1).reshape(3 * n, c)
+            Zf = ic.solve_in_order(B)[at]
+            UtZ[:, 4 * m0 : 4 * m1] = basis.project_columns(Zf.reshape(n, 3, c))
         Winv = np.diag(1.0 / basis.C) + basis.gram()
         self._basis = basis
         self._W = np.linalg.inv(Winv)

@@ -66,6 +66,19 @@ class IncompleteCholesky:
         """The factor in the permuted ordering."""
         return sp.csr_matrix((self._val, self._indices, self._indptr), shape=(self.n, self.n))
 
+    @property
+    def position(self) -> np.ndarray:
+        """position[j]: where row j of A sits in the factor's (permuted) order."""
+        return self._inv
+
+    def solve_in_order(self, b) -> np.ndarray:
+        """(L Lᵀ)⁻¹ b for b (n, m) given in the factor's permuted order (rows
+        ``position``), result in that order: no reordering of the full block."""
+        b = np.ascontiguousarray(np.asarray(b, dtype=np.float64))
+        if b.ndim != 2 or b.shape[0] != self.n:
+            raise ValueError(f"IncompleteCholesky.solve_in_order: b must be ({self.n}, m)")
+        return solve_llt(self._indptr, self._indices, self._val, b)
+
     def solve(self, b, rows=None) -> np.ndarray:
         """(L Lᵀ)⁻¹ b for b of shape (n,) or (n, m) (m right-hand sides at once).
 

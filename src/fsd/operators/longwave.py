@@ -90,10 +90,13 @@ class LongWaveBasis:
             E[m, 0], E[m, 1] = _transverse(k)
         self._E = E
 
-    def dense(self) -> np.ndarray:
-        """U as an (N, 3, r) array."""
-        U = self._T[:, :, :, None, None] * self._E[None, :, None, :, :]  # (N, nk, 2, 2, 3)
-        return np.ascontiguousarray(U.transpose(0, 4, 1, 2, 3).reshape(self.n, 3, self.r))
+    def dense(self, m0: int = 0, m1: int | None = None) -> np.ndarray:
+        """Columns 4 m0 … 4 m1 of U (those of wave vectors m0 ≤ m < m1; all by
+        default) as an (N, 3, 4 (m1 − m0)) array."""
+        m1 = self.nk if m1 is None else m1
+        T, E = self._T[:, m0:m1], self._E[m0:m1]
+        U = T[:, :, :, None, None] * E[None, :, None, :, :]  # (N, m, 2, 2, 3)
+        return np.ascontiguousarray(U.transpose(0, 4, 1, 2, 3).reshape(self.n, 3, 4 * (m1 - m0)))
 
     def project(self, f) -> np.ndarray:
         """Uᵀ f for forces f (N, 3): (r,)."""
