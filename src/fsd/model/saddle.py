@@ -109,7 +109,7 @@ class SaddlePointSolver:
     ):
         """``long_wave``: add to Â the long-wave modes whose eigenvalue is at least
         ``min_eigenvalue`` times the self mobility, with |n|∞ ≤ ``nmax``
-        (``fsd.operators.longwave.long_wave_modes``)."""
+        (``fsd.operators.longwave.long_wave_basis``)."""
         self.far = far
         self.near = near
         self.n = n = far.n

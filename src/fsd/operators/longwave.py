@@ -148,6 +148,6 @@ def long_wave_basis(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2) -> Lo
 
 
 def long_wave_modes(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2):
-    """``long_wave_basis`` as dense arrays: U (N, 3, r) and C (r,)."""
+    """``long_wave_basis`` as dense arrays, U (N, 3, r) and C (r,) (tests, small N)."""
     basis = long_wave_basis(x, box, min_eigenvalue=min_eigenvalue, nmax=nmax)
     return basis.dense(), basis.C
