@@ -9,10 +9,11 @@ over the reciprocal lattice k = 2π H⁻ᵀ n of the (sheared) box, with the
 Rotne–Prager form factor f(k) = sin(ka)/(ka) of a sphere's surface average.
 For small k this term dwarfs the isolated-sphere mobility: projected on one
 mode, its eigenvalue is about λ(k) = 6π n f²/k² (n = N/V; Σ_i cos²(k·x_i) ≈
-N/2), 21 for the smallest k at N = 1024, φ = 0.4, against the self term 1.  These few modes are what make the
-far-field block ill conditioned, increasingly so with N (k_min ∝ N^{-1/3}).
+N/2), 21 for the smallest k at N = 1024, φ = 0.4, against the self term 1.
+These few modes are what make the far-field block ill conditioned,
+increasingly so with N (k_min ∝ N^{-1/3}).
 
-``long_wave_modes`` returns them as U C Uᵀ on the force slots: for each k of
+``long_wave_basis`` returns them as U C Uᵀ on the force slots: for each k of
 a half space (k and −k together), cos(k·x) and sin(k·x) times two unit
 vectors transverse to k, each column with the coefficient
 C = 2 f(k)² / (η V k²) (units a = 1, 6πηa = 1, so 1/η = 6π).  The saddle-point
@@ -134,7 +135,7 @@ def long_wave_basis(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2) -> Lo
     """
     x = np.asarray(x, dtype=np.float64).reshape(-1, 3)
     if not min_eigenvalue > 0:
-        raise ValueError(f"long_wave_modes: min_eigenvalue must be > 0, got {min_eigenvalue}")
+        raise ValueError(f"long_wave_basis: min_eigenvalue must be > 0, got {min_eigenvalue}")
     density = x.shape[0] / box.volume
     # λ(k) falls monotonically for k < π: bisect for the k where it equals the bound
     lo, hi = 1e-9, math.pi
