@@ -139,12 +139,13 @@ def test_preconditioner_is_the_inverse_of_its_block_definition(with_near):
     assert np.allclose(solver.precond(r), np.linalg.solve(P, r), rtol=1e-9, atol=1e-11)
 
 
-def test_long_wave_modes_cut_the_iterations_and_keep_the_answer():
+@pytest.mark.parametrize("N,tilt", [(1024, 0.0), (512, 0.4)])
+def test_long_wave_modes_cut_the_iterations_and_keep_the_answer(N, tilt):
     from fsd.dynamics.kinematics import squirmer_kinematics
     from fsd.tensors import pack
 
-    N = 1024
     x, p, box = random_packing(N, 0.1, seed=1)
+    box = box.with_tilt(tilt)
     Einf = np.zeros((3, 3))
     Einf[0, 1] = Einf[1, 0] = 0.5
     _, _, Es = squirmer_kinematics(p, 0.0, 0.2, 0.0)
@@ -152,10 +153,21 @@ def test_long_wave_modes_cut_the_iterations_and_keep_the_answer():
     far = FarFieldMobility(x, box, tol=1e-3)
     near = NearField(x, box)
     tol = 1e-6
+    ref = SaddlePointSolver(far, near, long_wave=False).solve(Et, F, tol=1e-10, maxiter=2000)
     plain = SaddlePointSolver(far, near, long_wave=False).solve(Et, F, tol=tol)
     solver = SaddlePointSolver(far, near)
     lw = solver.solve(Et, F, tol=tol)
     assert solver.modes > 0
     assert lw.iterations <= 0.75 * plain.iterations
-    assert np.allclose(lw.V, plain.V, atol=1e-4 * np.abs(plain.V).max())
-    assert np.allclose(lw.S, plain.S, atol=1e-4 * np.abs(plain.S).max())
+
+    def err(a, b):
+        return np.abs(a - b).max() / np.abs(b).max()
+
+    # as accurate as the block preconditioner at the same tolerance (both
+    # against a tight solve; measured: 0.2-1.5 times its error, all below 1e-4)
+    for q in ("V", "S"):
+        e_lw, e_plain = (
+            err(getattr(lw, q), getattr(ref, q)),
+            err(getattr(plain, q), getattr(ref, q)),
+        )
+        assert e_lw <= max(2.0 * e_plain, 1e-5), (q, e_lw, e_plain)
