@@ -35,7 +35,6 @@ __all__ = [
     "number",
     "expand_runs",
     "figure_inputs",
-    "write_run_config",
     "run_config_text",
 ]
 
@@ -333,15 +332,6 @@ def run_config_text(config: dict) -> str:
     """One run configuration as YAML text (keys in the documented order)."""
     head = "# written by the fsd workflow (config -> results/configs); do not edit\n"
     return head + yaml.safe_dump(config, sort_keys=False)
-
-
-def write_run_config(path, config: dict, log=None) -> None:
-    """Write one run configuration as YAML (``run_config_text``)."""
-    with open(path, "w") as fh:
-        fh.write(run_config_text(config))
-    if log is not None:
-        with open(log, "w") as fh:
-            fh.write(f"wrote {path}\n")
 
 
 # -- which runs each figure reads ----------------------------------------

@@ -80,7 +80,6 @@ class LongWaveBasis:
         self.n = x.shape[0]
         self.nk = nk = ks.shape[0]
         self.r = 4 * nk
-        self.k = ks
         #: C per column
         self.C = np.repeat(np.asarray(coef, dtype=np.float64), 4)
         phase = x @ ks.T  # (N, nk)
