@@ -4,7 +4,10 @@ For shakers (B2 = 0.2) in shear (gamma-dot = 1) at several N and phi it reports
 the time per solve (operators built once, as in a time step), the time per
 step (building the far field, the near field and the preconditioner, plus the
 solve: ``step_s``; the fastest of ``--repeats`` cold-start builds and solves,
-since a run repeats them and a shared machine adds only delays), the GMRES
+since a run repeats them and a shared machine adds only delays), the time of
+a step of a run (``warm_step_s``: the particles moved by an Euler step of
+Δt = 1e-3, then build and solve warm-started from the previous solution, as
+``fsd.run`` does; its iterations ``warm_iterations``), the GMRES
 iterations with the preconditioner, with its block part alone (no long-wave
 modes: ``iterations_block``) and without any (``iterations_plain``; both for
 N <= 2048), the number of long-wave columns (``modes``), the share of the far
@@ -18,7 +21,7 @@ before the measured point.  Once a point takes longer than ``--max-seconds``
 (or its memory, extrapolated linearly in N, would exceed ``--max-mb``), the
 larger N of that volume fraction are skipped.
 
-The exponents of ``solve_s`` and ``step_s`` in N, fitted by least squares on
+The exponents of ``solve_s``, ``step_s`` and ``warm_step_s`` in N, fitted by least squares on
 log-log axes from N = ``--fit-from`` (1024) to the largest N measured, are
 printed and written to ``solve_fit.csv`` next to the output.
 
@@ -44,7 +47,8 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from fsd.dynamics.kinematics import squirmer_kinematics
+from fsd import Box
+from fsd.dynamics.kinematics import imposed_flow, squirmer_kinematics
 from fsd.model.saddle import SaddlePointSolver, SolverError
 from fsd.operators.farfield import FarFieldMobility
 from fsd.operators.nearfield import NearField
@@ -93,6 +97,22 @@ def one_point(N, phi, tol, threads, seed=1, plain=True, repeats=1):
             "modes": solver.modes,
             "iterations_block": "",
         }
+    # a step of a run: Euler-move the particles by Δt = 1e-3 (the paper's step) with
+    # the solved velocities, advance the tilt, then build and solve warm-started
+    # from the previous solution (what fsd.run does at every step)
+    dt = 1e-3
+    Uinf, _, _ = imposed_flow(x, 1.0)
+    box1 = Box(box.L, box.tilt + dt)
+    x1 = box1.wrap(x + dt * (Uinf + res.V[:, :3]))
+    best = math.inf
+    for _ in range(max(1, repeats)):
+        t0 = time.perf_counter()
+        solver1 = SaddlePointSolver(
+            FarFieldMobility(x1, box1, tol=tol, threads=threads), NearField(x1, box1)
+        )
+        res1 = solver1.solve(Et, F, tol=tol, x0=res.z)
+        best = min(best, time.perf_counter() - t0)
+    row.update(warm_step_s=best, warm_iterations=res1.iterations)
     if plain:
         row["iterations_block"] = (
             SaddlePointSolver(far, near, long_wave=False).solve(Et, F, tol=tol).iterations
@@ -110,6 +130,7 @@ COLUMNS = [
     "N", "phi", "tol", "threads", "build_far_s", "build_near_s", "build_precond_s", "solve_s",
     "step_s", "iterations", "far_share", "near_share", "precond_share", "iterations_plain",
     "repeats", "modes", "iterations_block", "peak_rss_mb", "base_rss_mb", "point_s",
+    "warm_step_s", "warm_iterations",
 ]  # fmt: skip
 
 
@@ -161,7 +182,7 @@ def fit_exponents(rows, n_min):
     for phi in dict.fromkeys(r["phi"] for r in rows):
         sel = [r for r in rows if r["phi"] == phi]
         N = [r["N"] for r in sel]
-        for q in ("solve_s", "step_s"):
+        for q in ("solve_s", "step_s", "warm_step_s"):
             k, c, lo, hi = fit_exponent(N, [r[q] for r in sel], n_min)
             fit = {"phi": phi, "quantity": q, "N_min": "", "N_max": "", "points": 0}
             fit.update(exponent=k, prefactor=c)
@@ -220,7 +241,7 @@ def main() -> None:
     last: dict[float, dict] = {}
     head = (
         f"{'N':>6} {'phi':>5} {'step s':>8} {'solve s':>8} {'it':>4} {'it_b':>5} {'it0':>5}"
-        " far near prec"
+        f" far near prec {'warm s':>7} {'it_w':>4}"
         f" {'peak MB':>8}"
     )
     print(head)
@@ -245,7 +266,7 @@ def main() -> None:
                 f"{N:6d} {phi:5.2f} {r['step_s']:8.3f} {r['solve_s']:8.3f} {r['iterations']:4d} "
                 f"{str(r['iterations_block']):>5} {str(r['iterations_plain']):>5} "
                 f"{r['far_share']:.2f} {r['near_share']:.2f} {r['precond_share']:.2f} "
-                f"{r['peak_rss_mb']:8.0f}",
+                f"{r['warm_step_s']:7.3f} {r['warm_iterations']:4d} {r['peak_rss_mb']:8.0f}",
                 flush=True,
             )
             if wall > args.max_seconds:

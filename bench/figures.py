@@ -404,7 +404,10 @@ def fig_scaling(solve_csv, *, pdf=None, png=None, fit_from=1024):
     col = dict(zip(phis, S.colors(len(phis))))
     for phi, g in df.groupby("phi"):
         N = _num(g, "N")
-        for q, m, ls, name in (("solve_s", "o", "-", "solve"), ("step_s", "s", "--", "step")):
+        curves = [("solve_s", "o", "-", "solve"), ("step_s", "s", "--", "cold step")]
+        if "warm_step_s" in g.columns and np.isfinite(_num(g, "warm_step_s")).any():
+            curves.append(("warm_step_s", "^", ":", "run step"))
+        for q, m, ls, name in curves:
             k, _, lo, hi = fit_exponent(N, _num(g, q), fit_from)
             lab = rf"$\phi={phi:g}$ {name}"
             if np.isfinite(k):
@@ -422,7 +425,7 @@ def fig_scaling(solve_csv, *, pdf=None, png=None, fit_from=1024):
             plain = _num(g, "iterations_plain")  # ">500" (did not converge) -> NaN
             if np.isfinite(plain).any():
                 e.plot(N, plain, marker="s", mfc="white", linestyle="--", color=col[phi])
-    a.set_title("time per solve and per step", loc="left")
+    a.set_title("time per solve and per step (run step: warm-started)", loc="left")
     a.legend(loc="upper left")
     _log_n(a)
     shown = [phis[0], phis[-1]] if len(phis) > 1 else phis

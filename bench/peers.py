@@ -35,10 +35,12 @@ import datetime as _dt
 import json
 import os
 import platform
+import shutil
 import statistics
 import subprocess
 import sys
 import tarfile
+import tempfile
 import textwrap
 import time
 from pathlib import Path
@@ -229,6 +231,38 @@ def machine():
     return f"{cpu}, {os.cpu_count()} logical cores, {platform.system()} {platform.release()}"
 
 
+def fsd_run(n, phi, tol, steps, gap, threads, workdir):
+    """Wall time of ``fsd.run`` over ``steps`` Euler steps (Δt = 1e-3, as JFSD's) of
+    passive spheres in shear from random_packing(n, φ, seed=1, min_gap=gap), and the
+    GMRES iterations of its solves.  A run warm-starts each solve from the last one."""
+    import xarray as xr
+
+    from fsd.runs.driver import run
+
+    cfg = dict(
+        N=n,
+        phi=phi,
+        squirmer={"B1": 0.0, "B2": 0.0},
+        shear_rate=1.0,
+        model="fsd",
+        integrator="euler",
+        dt=1e-3,
+        t_end=steps * 1e-3,
+        tolerance=tol,
+        seed=1,
+        initial={"min_gap": gap},
+        output={"frame_every": steps, "series_every": 1, "checkpoint_every": 10**6},
+    )
+    out = Path(workdir) / "run.nc"
+    t0 = time.perf_counter()
+    run(cfg, out, force=True, progress=False, threads=threads)
+    t = time.perf_counter() - t0
+    with xr.open_dataset(out) as ds:
+        its = ds["gmres_iterations"].values.astype(int)
+        x0 = ds["position"].values[0]
+    return t, its, x0
+
+
 def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap, threads=1):
     from fsd.model.solve import solve
     from fsd.runs.packing import random_packing
@@ -248,7 +282,10 @@ def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap, threads=1):
 
     _, sol = fsd_step()  # warm-up (numba, FFTW plans)
     jfsd.call(pos, L, 1, sfile, tol)  # warm-up (JAX compile)
-    tf, tj = [], []
+    work = tempfile.mkdtemp(prefix="peers_run_")
+    _, _, x_run = fsd_run(n, phi, tol, 1, gap, threads, work)  # warm-up of the driver
+    same_start = bool(np.allclose(box.wrap(x_run), box.wrap(x), rtol=0, atol=1e-12))
+    tf, tj, tr = [], [], []
     for _ in range(repeats):
         t, sol = fsd_step()
         tf.append(t)
@@ -256,6 +293,11 @@ def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap, threads=1):
         tk = jfsd.call(pos, L, 1 + jsteps, PEER / "scratch.npy", tol)
         tj.append((tk - t1) / jsteps)
         tj1 = t1
+        # a step of an fsd run, measured the way JFSD's is
+        r1, _, _ = fsd_run(n, phi, tol, 1, gap, threads, work)
+        rk, its, _ = fsd_run(n, phi, tol, 1 + jsteps, gap, threads, work)
+        tr.append((rk - r1) / jsteps)
+    shutil.rmtree(work, ignore_errors=True)
     Sj = jfsd_tensor(np.load(sfile))
     Sf = sol.S
     rel = float(np.linalg.norm(Sj - Sf) / np.linalg.norm(Sf))
@@ -267,7 +309,7 @@ def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap, threads=1):
     V = box.volume
     etaf = 1.0 + Sf[:, 0, 1].sum() / (V * eta)
     etaj = 1.0 + Sj[:, 0, 1].sum() / (V * eta)
-    mf, mj = statistics.median(tf), statistics.median(tj)
+    mf, mj, mr = statistics.median(tf), statistics.median(tj), statistics.median(tr)
     return dict(
         N=n,
         phi=phi,
@@ -277,6 +319,11 @@ def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap, threads=1):
         jfsd_median_s=mj,
         ratio=mj / mf,
         ratios=";".join(f"{b / a:.2f}" for a, b in zip(tf, tj)),
+        fsd_run_step_s=mr,
+        ratio_run=mj / mr,
+        ratios_run=";".join(f"{b / a:.2f}" for a, b in zip(tr, tj)),
+        run_iterations=";".join(str(v) for v in its),
+        run_same_start=same_start,
         fsd_times=tf,
         jfsd_times=tj,
         jfsd_one_step_call_s=tj1,
@@ -329,13 +376,19 @@ DIFFERENCES = """\
   long-wave modes of the periodic Stokeslet, and an incomplete Cholesky of
   R_lub,FU(s < 2.1) + Σ D⁻¹ Σᵀ (``fsd.model.saddle``); JFSD solves the same kind of
   sparse R_FU(s < 2.1) + diag(1, 4/3) system with an inner CG (tol 1e-3) at every apply.
-- Interparticle forces: none in fsd. JFSD always adds a stiff hard-sphere repulsion for
+- Interparticle forces: none in the fsd cold step. JFSD always adds a stiff hard-sphere repulsion for
   centre distances < 2.002 (k = 2500.84/Δt); the packing uses a minimum gap so that it is
   exactly zero here, and interaction_strength = 0, friction_coefficient = 0.
 - Threads: JFSD/XLA uses all cores (its default); fsd `solve` uses ``--threads`` (default:
   all cores) for FFTW and its numba kernels, one BLAS thread.
-- A JFSD step also rebuilds its neighbour lists, the scipy preconditioner matrix and
-  moves the particles; a fsd "step" here is operator construction + one solve.
+- A JFSD step rebuilds its neighbour lists and preconditioner matrix, solves from zero
+  (its `main` passes no initial guess to `solve_linear_system`) and moves the particles.
+  An fsd run step does the same work (repulsion, operators, one solve, stresslets, the
+  move) but starts GMRES from the previous step's solution; the cold step is operator
+  construction + one solve from zero, the cost of the first step of a run.
+- Interparticle forces in the run step: fsd's default pair repulsion F0 exp(−κh)
+  (F0 = 10, κ = 100, off beyond h = 0.1) acts, as in every fsd run; at the packing's gaps
+  (≥ 0.01) it is at most 3.7. The cold step has no forces.
 """
 
 
@@ -350,6 +403,11 @@ def write_report(rows, info, args):
         "jfsd_median_s",
         "ratio",
         "ratios",
+        "fsd_run_step_s",
+        "ratio_run",
+        "ratios_run",
+        "run_iterations",
+        "run_same_start",
         "fsd_iterations",
         "stresslet_rel_diff",
         "jfsd_vs_fsdref",
@@ -383,32 +441,47 @@ def write_report(rows, info, args):
         f"- Command: `python bench/peers.py {' '.join(sys.argv[1:])}`",
         f"- Problem: passive spheres, simple shear γ̇ = 1, φ = {args.phi}, ε = {args.tol}, "
         f"T = 0, random_packing(N, φ, seed=1, min_gap={args.gap}); JFSD step = "
-        f"(t[1+{args.jfsd_steps} steps] − t[1 step]) / {args.jfsd_steps}, fsd step = "
-        "operators + one solve, one warm-up each, medians over repeats.",
+        f"(t[1+{args.jfsd_steps} steps] − t[1 step]) / {args.jfsd_steps}; fsd cold step = "
+        "operators + one solve from zero; fsd run step = the same difference of two "
+        "`fsd.run` calls (Euler, Δt = 1e-3, as JFSD's; each solve warm-started from the "
+        "previous one). One warm-up each, medians over repeats.",
         "",
     ]
     if "error" in info:
         md += ["## JFSD could not be installed or run", "", "```", info["error"], "```", ""]
     md += [
-        "| N | fsd step [s] | JFSD step [s] | ratio JFSD/fsd (median) | per-repeat ratios |"
-        " ‖S_J − S_f‖/‖S_f‖ | JFSD vs fsd(1e-5) | fsd vs fsd(1e-5) | η_r fsd | η_r JFSD |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| N | JFSD step [s] | fsd run step [s] | ratio (run step) | per-repeat |"
+        " GMRES its in the run | fsd cold step [s] | ratio (cold step) | per-repeat |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         if "error" in r:
-            md.append(f"| {r['N']} | error: {r['error']} | | | | | | | | |")
+            md.append(f"| {r['N']} | error: {r['error']} | | | | | | | |")
             continue
         md.append(
-            f"| {r['N']} | {r['fsd_median_s']:.3f} | {r['jfsd_median_s']:.3f} | "
-            f"**{r['ratio']:.1f}** | {r['ratios']} | {r['stresslet_rel_diff']:.2e} | "
-            f"{r['jfsd_vs_fsdref']:.2e} | {r['fsd_vs_fsdref']:.2e} | "
-            f"{r['eta_r_fsd']:.4f} | {r['eta_r_jfsd']:.4f} |"
+            f"| {r['N']} | {r['jfsd_median_s']:.3f} | {r['fsd_run_step_s']:.3f} | "
+            f"**{r['ratio_run']:.1f}** | {r['ratios_run']} | {r['run_iterations']} | "
+            f"{r['fsd_median_s']:.3f} | **{r['ratio']:.1f}** | {r['ratios']} |"
         )
+    md += [
+        "",
+        "| N | ‖S_J − S_f‖/‖S_f‖ | JFSD vs fsd(1e-5) | fsd vs fsd(1e-5) | η_r fsd | η_r JFSD |"
+        " run starts from the same packing |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        if "error" not in r:
+            md.append(
+                f"| {r['N']} | {r['stresslet_rel_diff']:.2e} | {r['jfsd_vs_fsdref']:.2e} | "
+                f"{r['fsd_vs_fsdref']:.2e} | {r['eta_r_fsd']:.4f} | {r['eta_r_jfsd']:.4f} | "
+                f"{'yes' if r['run_same_start'] else 'NO'} |"
+            )
     ok = [r for r in rows if "error" not in r]
     md += ["", "## Target", ""]
     for r in ok:
-        met = "met" if r["ratio"] >= 20 else f"NOT met (reached {r['ratio']:.1f}x)"
-        md.append(f"- N = {r['N']}: fsd ≥ 20× faster than JFSD: {met}.")
+        for key, what in (("ratio_run", "a step of a run"), ("ratio", "a cold step")):
+            met = "met" if r[key] >= 20 else f"NOT met (reached {r[key]:.1f}x)"
+            md.append(f"- N = {r['N']}: fsd ≥ 20× faster than JFSD, {what}: {met}.")
         agree = "yes" if r["jfsd_vs_fsdref"] <= 2 * args.tol else "NO"
         md.append(
             f"- N = {r['N']}: stresslets agree to within ~ε (≤ 2ε against the fsd tol-1e-5 "

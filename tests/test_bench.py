@@ -197,9 +197,13 @@ def test_solve_columns_memory_and_fit(solve_runs):
     for r in rows:
         assert float(r["peak_rss_mb"]) >= float(r["base_rss_mb"]) > 10.0
         assert float(r["step_s"]) >= float(r["solve_s"]) > 0
+        # the run step starts from the previous solution: fewer iterations (none
+        # at all when it already meets the loose 1e-2)
+        assert float(r["warm_step_s"]) > 0
+        assert 0 <= int(r["warm_iterations"]) < int(r["iterations"])
     fcols, fits = _rows(loose.with_name("solve_fit.csv"))
     assert {"phi", "quantity", "exponent"} <= set(fcols)
-    assert {f["quantity"] for f in fits} == {"solve_s", "step_s"}
+    assert {f["quantity"] for f in fits} == {"solve_s", "step_s", "warm_step_s"}
     assert all(math.isfinite(float(f["exponent"])) for f in fits)
     # --max-seconds 0: the first point exceeds it, the larger N is skipped
     _, trows = _rows(tight)

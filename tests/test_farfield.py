@@ -288,3 +288,44 @@ def test_threaded_apply_matches_direct_and_serial(config, direct, tilt):
     serial = ff.FarFieldMobility(x, box, tol=1e-3, threads=1).matvec(y)
     assert _rel(threaded, direct(tilt) @ y) < 1e-3
     assert _rel(threaded, serial) < 1e-13
+
+
+@pytest.mark.parametrize(
+    "grid, tilt", [((12, 10, 8), 0.0), ((9, 15, 7), 0.37), ((10, 8, 12), -0.5)]
+)
+def test_wave_multipliers_match_the_closed_forms(grid, tilt):
+    """The one-pass kernel against numpy and scipy's spherical Bessel functions:
+    s = j0(k), q = 3 j1(k)/k, H = 6π(1 + t)e^{-(1-η)t}/k², t = (k/2ξ)², zero at
+    k = 0 and on even Nyquist planes, divided by the node count."""
+    from scipy.special import spherical_jn
+
+    L, xi, eta = (7.0, 6.0, 8.0), 0.9, 0.4
+    khat, s, q, bs, bq = ff._multipliers(L, tilt, grid, xi, eta)
+    N1, N2, N3 = grid
+    n = np.stack(
+        np.meshgrid(
+            np.fft.fftfreq(N1, 1.0 / N1),
+            np.fft.fftfreq(N2, 1.0 / N2),
+            np.arange(N3 // 2 + 1.0),
+            indexing="ij",
+        )
+    )
+    k = np.einsum("ab,b...->a...", Box(L, tilt, wrap=False).reciprocal, n)
+    kn = np.sqrt((k * k).sum(axis=0))
+    safe = np.where(kn > 0, kn, 1.0)
+    s_ref = np.where(kn > 0, spherical_jn(0, kn), 1.0)
+    q_ref = np.where(kn > 0, 3.0 * spherical_jn(1, kn) / safe, 1.0)
+    t = (kn / (2 * xi)) ** 2
+    H = np.where(kn > 0, 6 * math.pi * (1 + t) * np.exp(-(1 - eta) * t) / safe**2, 0.0)
+    for d, Nd in enumerate(grid):
+        if Nd % 2 == 0:
+            idx = [slice(None)] * 3
+            idx[d] = Nd // 2
+            H[tuple(idx)] = 0.0
+    H /= N1 * N2 * N3
+    assert np.any(kn < 1.0) and np.any(kn > 1.0)  # both branches of the form factors
+    np.testing.assert_allclose(khat, k / safe, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(s, s_ref, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(q, q_ref, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(bs, H * s_ref, rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(bq, H * q_ref, rtol=1e-12, atol=1e-18)

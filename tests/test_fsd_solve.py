@@ -251,6 +251,32 @@ def test_saddle_point_matches_dense_reference(case, phi, tilt):
     assert sol.iterations > 0
 
 
+@pytest.mark.parametrize("tol", [1e-3, 1e-6])
+def test_reported_residual_is_the_true_residual_cold_and_warm(tol):
+    """The solver takes GMRES's Arnoldi estimate as the residual, without a
+    check product: it must equal ‖b − K z‖/‖b‖ computed from the operator."""
+    from fsd.model.saddle import SaddlePointSolver
+    from fsd.operators.farfield import FarFieldMobility
+    from fsd.operators.nearfield import NearField
+
+    x, p, box = random_packing(128, 0.3, seed=4, min_gap=0.01)
+    box = fsd.Box(box.L, 0.3, wrap=False)
+    Es = squirmer_kinematics(p, 0.0, 0.3)[2]
+    Et = pack(_einf(1.0)[None] + Es)
+    F = np.zeros((128, 6))
+    guess = None
+    for shift in (0.0, 1e-3):  # cold, then warm-started from the previous solve
+        xs = x + shift * np.sin(x[:, ::-1])
+        solver = SaddlePointSolver(FarFieldMobility(xs, box, tol=tol), NearField(xs, box))
+        res = solver.solve(Et, F, tol=tol, x0=guess)
+        b = solver.rhs(Et, F)
+        true = np.linalg.norm(b - solver.matvec(res.z)) / np.linalg.norm(b)
+        assert true <= tol
+        assert abs(res.residual - true) <= 1e-6 * true + 1e-13
+        assert res.iterations > 0
+        guess = res.z
+
+
 @pytest.mark.parametrize(
     "phi, K_zh, rtol",
     # Zick & Homsy (1982), simple cubic array; FTS-level SD lacks the higher

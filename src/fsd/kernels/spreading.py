@@ -235,3 +235,69 @@ def wave_multiply(spec, khat, s, q, bs, bq):
                 spec[i, j, l, 3] = b2 * t0
                 spec[i, j, l, 4] = b2 * t1
                 spec[i, j, l, 5] = b2 * t2
+
+
+@njit(cache=True)
+def _j0_j1_over_z(z):
+    """(j0(z), 3 j1(z)/z): sinc and the stresslet form factor; series below z = 1."""
+    if z < 1.0:
+        # Σ_m (−z²/2)^m / (m! (2n + 2m + 1)!!) for n = 0, 1; 12 terms reach 1e-17
+        w = -0.5 * z * z
+        t0 = 1.0
+        t1 = 1.0 / 3.0
+        a0 = t0
+        a1 = t1
+        for m in range(1, 12):
+            t0 *= w / (m * (2 * m + 1))
+            t1 *= w / (m * (2 * m + 3))
+            a0 += t0
+            a1 += t1
+        return a0, 3.0 * a1
+    sz = math.sin(z)
+    return sz / z, 3.0 * (sz - z * math.cos(z)) / (z * z * z)
+
+
+@njit(cache=True)
+def wave_multipliers(B, N1, N2, N3, xi, eta, khat, s, q, bs, bq):
+    """The multipliers of ``wave_multiply`` on the half-spectrum grid, in place.
+
+    B is the reciprocal basis: k = B n, n the FFT frequencies of an
+    N1 × N2 × N3 grid (the last axis halved, N3 // 2 + 1).  s = j0(k) and
+    q = 3 j1(k)/k are the sphere form factors; H = 6π (1 + t) e^{−(1−η) t}/k²
+    with t = (k/2ξ)² is the wave-space factor of PSE (physics.md §5), zero at
+    k = 0 and on the Nyquist planes of even grid sizes (their ± partners are
+    not both present).  bs = H s / (N1 N2 N3) and bq = H q / (N1 N2 N3).
+    """
+    norm = 1.0 / (N1 * N2 * N3)
+    for i in range(N1):
+        n1 = i if 2 * i < N1 else i - N1
+        for j in range(N2):
+            n2 = j if 2 * j < N2 else j - N2
+            for l in range(N3 // 2 + 1):
+                k0 = B[0, 0] * n1 + B[0, 1] * n2 + B[0, 2] * l
+                k1 = B[1, 0] * n1 + B[1, 1] * n2 + B[1, 2] * l
+                k2 = B[2, 0] * n1 + B[2, 1] * n2 + B[2, 2] * l
+                kn = math.sqrt(k0 * k0 + k1 * k1 + k2 * k2)
+                sk, qk = _j0_j1_over_z(kn)
+                s[i, j, l] = sk
+                q[i, j, l] = qk
+                nyquist = (
+                    (N1 % 2 == 0 and 2 * i == N1)
+                    or (N2 % 2 == 0 and 2 * j == N2)
+                    or (N3 % 2 == 0 and 2 * l == N3)
+                )
+                if kn == 0.0:
+                    khat[0, i, j, l] = 0.0
+                    khat[1, i, j, l] = 0.0
+                    khat[2, i, j, l] = 0.0
+                    H = 0.0
+                else:
+                    khat[0, i, j, l] = k0 / kn
+                    khat[1, i, j, l] = k1 / kn
+                    khat[2, i, j, l] = k2 / kn
+                    t = (kn / (2.0 * xi)) ** 2
+                    H = 6.0 * math.pi * (1.0 + t) * math.exp(-(1.0 - eta) * t) / (kn * kn)
+                if nyquist:
+                    H = 0.0
+                bs[i, j, l] = H * sk * norm
+                bq[i, j, l] = H * qk * norm

@@ -52,13 +52,15 @@ from .gmres import gmres
 _BLAS = None
 
 
-def _one_blas_thread():
+def one_blas_thread():
     """A context in which BLAS runs on one thread.
 
     The Krylov vectors (17N) are too short for threaded BLAS to pay off, and on
     a busy machine each threaded call can cost milliseconds in thread wake-ups
     (measured here: np.linalg.norm of 17408 numbers took 7-12 ms with two
-    OpenBLAS threads against 4 microseconds with one).
+    OpenBLAS threads against 4 microseconds with one).  The same holds for the
+    (2 nk × N) by (N × 48) products of the long-wave build: one warm-started
+    step at N = 1024 took 0.23 s with threaded BLAS there, 0.08 s without.
     """
     global _BLAS
     if _BLAS is None:
@@ -126,7 +128,8 @@ class SaddlePointSolver:
         self.timings = {"far": 0.0, "near": 0.0, "precond": 0.0}
         self.modes = 0  # long-wave columns in the preconditioner
         if precondition and long_wave:
-            self._long_wave(far.positions, far.box, min_eigenvalue, nmax)
+            with one_blas_thread():  # blocks of 16 columns: threads only cost wake-ups
+                self._long_wave(far.positions, far.box, min_eigenvalue, nmax)
 
     def _long_wave(self, x, box, min_eigenvalue, nmax):
         """The Woodbury factors of the module docstring.
@@ -212,7 +215,7 @@ class SaddlePointSolver:
         Raises SolverError, with the iteration count and the residual, when
         GMRES stops above the tolerance.
         """
-        with _one_blas_thread():
+        with one_blas_thread():
             return self._solve(E_tilde, F_ext, tol, x0, restart, maxiter)
 
     def _solve(self, E_tilde, F_ext, tol, x0, restart, maxiter):
@@ -222,7 +225,11 @@ class SaddlePointSolver:
             return self._finish(np.zeros(self.size), E_tilde, 0, 0.0)
         if x0 is not None and np.shape(x0) != (self.size,):
             raise ValueError(f"SaddlePointSolver: x0 must have length {self.size}")
-        z, iterations, _ = gmres(
+        # with right preconditioning the Arnoldi estimate is the residual of
+        # K z = b itself (to rounding; tests/test_saddle.py checks it against
+        # ‖b − K z‖), so no extra product is spent on checking it: that was
+        # one of the four products of a warm-started solve
+        z, iterations, res = gmres(
             self.matvec,
             b,
             x0=x0,
@@ -231,7 +238,6 @@ class SaddlePointSolver:
             restart=restart,
             maxiter=maxiter,
         )
-        res = float(np.linalg.norm(b - self.matvec(z))) / bnorm
         if not np.isfinite(res) or res > 1.5 * tol:
             raise SolverError(
                 f"GMRES did not converge: relative residual {res:.3g} > {tol:g} "

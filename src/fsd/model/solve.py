@@ -22,7 +22,7 @@ import numpy as np
 
 from ..dynamics.kinematics import imposed_flow, squirmer_kinematics
 from ..tensors import pack, unpack
-from .saddle import SaddlePointSolver, SolverError
+from .saddle import SaddlePointSolver, SolverError, one_blas_thread
 
 __all__ = ["solve", "Solution", "BulkStress", "SolverError", "check_model", "AVAILABLE_MODELS"]
 
@@ -116,13 +116,18 @@ def solve(
         from ..operators.farfield import FarFieldMobility
         from ..operators.nearfield import NearField
 
-        far = FarFieldMobility(x, box, tol=tol, xi=xi, threads=threads)
-        near = NearField(x, box, **(lubrication or {})) if model == "fsd" else None
-        solver = SaddlePointSolver(far, near)
         x0 = getattr(guess, "raw", guess)
         if x0 is not None and np.shape(x0) != (17 * n,):
             x0 = None  # another particle number: no warm start
-        res = solver.solve(pack(Einf[None] + Es), np.concatenate([F, L], axis=1), tol=tol, x0=x0)
+        # the operators' numpy work is small blocks, where threaded BLAS only
+        # costs wake-ups (saddle.one_blas_thread); the kernels keep `threads`
+        with one_blas_thread():
+            far = FarFieldMobility(x, box, tol=tol, xi=xi, threads=threads)
+            near = NearField(x, box, **(lubrication or {})) if model == "fsd" else None
+            solver = SaddlePointSolver(far, near)
+            res = solver.solve(
+                pack(Einf[None] + Es), np.concatenate([F, L], axis=1), tol=tol, x0=x0
+            )
         U = Us + res.V[:, :3]
         Omega = Os + res.V[:, 3:]
         S = unpack(res.S)

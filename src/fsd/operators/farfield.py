@@ -59,6 +59,7 @@ def real_space_table(xi: float, rmax: float) -> er.RealSpaceTable:
     return tab
 
 
+@functools.lru_cache(maxsize=64)  # a scan of 400 radii: once per (ξ, tol), not per step
 def real_space_cutoff(xi: float, tol: float) -> float:
     """Smallest r beyond which every real-space function is below tol/2.
 
@@ -216,34 +217,17 @@ def _plans(shape, threads):
 
 @functools.lru_cache(maxsize=4)  # the tilt changes every time step: keep few
 def _multipliers(L, tilt, grid, xi, eta):
-    """k̂, sinc, q, H sinc / N_grid, H q / N_grid on the half-spectrum grid."""
+    """k̂, sinc, q, H sinc / N_grid, H q / N_grid on the half-spectrum grid
+    (``kernels.spreading.wave_multipliers``: one pass, no temporaries)."""
     from ..box import Box
 
-    box = Box(L, tilt, wrap=False)
     N1, N2, N3 = grid
-    n1 = np.fft.fftfreq(N1, 1.0 / N1)
-    n2 = np.fft.fftfreq(N2, 1.0 / N2)
-    n3 = np.arange(N3 // 2 + 1, dtype=np.float64)
-    B = box.reciprocal
-    nn = np.stack(np.meshgrid(n1, n2, n3, indexing="ij"), axis=0)
-    k = np.einsum("ab,b...->a...", B, nn)
-    kn = np.sqrt(np.einsum("a...,a...->...", k, k))
-    kn_safe = np.where(kn > 0, kn, 1.0)
-    khat = k / kn_safe
-    s = er._jn_over_zn(0, kn)
-    q = 3.0 * er._jn_over_zn(1, kn)
-    t = (kn / (2.0 * xi)) ** 2
-    H = 6.0 * math.pi * (1.0 + t) * np.exp(-(1.0 - eta) * t) / kn_safe**2
-    H[kn == 0] = 0.0
-    # drop the Nyquist planes of even grids (their ± partners are not both present)
-    for d, Nd in enumerate(grid):
-        if Nd % 2 == 0:
-            idx = [slice(None)] * 3
-            idx[d] = N1 // 2 if d == 0 else (N2 // 2 if d == 1 else N3 // 2)
-            H[tuple(idx)] = 0.0
-    H /= N1 * N2 * N3
-    c = np.ascontiguousarray
-    return c(khat), c(s), c(q), c(H * s), c(H * q)
+    shape = (N1, N2, N3 // 2 + 1)
+    B = np.ascontiguousarray(Box(L, tilt, wrap=False).reciprocal, dtype=np.float64)
+    khat = np.empty((3, *shape))
+    s, q, bs, bq = (np.empty(shape) for _ in range(4))
+    sp.wave_multipliers(B, N1, N2, N3, float(xi), float(eta), khat, s, q, bs, bq)
+    return khat, s, q, bs, bq
 
 
 class FarFieldMobility:
