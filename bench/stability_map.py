@@ -82,6 +82,13 @@ def classify(cause: str) -> str:
     return "other"
 
 
+def _with_ext(stem: Path, ext: str) -> Path:
+    """``stem`` + ext; a stem may hold dots (``map_phi0.4``), a given .csv/.md is dropped."""
+    if stem.suffix in (".csv", ".md"):
+        stem = stem.with_suffix("")
+    return stem.with_name(stem.name + ext)
+
+
 def one_run(args, phi, B2, gd, model, integrator, dt, tol, workdir):
     every = max(1, int(round(SAMPLE_EVERY / dt)))
     cfg = dict(
@@ -176,7 +183,9 @@ def main(argv=None):
         default=None,
         help="numba and FFTW threads of each run (default: those of fsd.runs.driver.run)",
     )
-    ap.add_argument("--out", default="results/bench/stability")
+    ap.add_argument(
+        "--out", default="results/bench/stability", help="output stem: <out>.csv and <out>.md"
+    )
     ap.add_argument(
         "--merge", nargs="+", default=None, help="only merge these CSV files into --out"
     )
@@ -324,7 +333,7 @@ def _typed(r):
 
 
 def _write(out: Path, rows, args, merged=None):
-    with open(out.with_suffix(".csv"), "w", newline="") as f:
+    with open(_with_ext(out, ".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
         w.writeheader()
         for r in rows:
@@ -375,7 +384,7 @@ def _write(out: Path, rows, args, merged=None):
             f"{'ok' if r['within_2se'] else ''} |"
         )
     lines += ["", *_grid(rows)]
-    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    _with_ext(out, ".md").write_text("\n".join(lines) + "\n")
 
 
 def _cell(r):

@@ -108,13 +108,14 @@ def solve_runs(out):
 
 @pytest.fixture(scope="module")
 def stability(out):
-    stem = out / "stability"
+    stem = out / "stability_phi0.1"  # a dot in the stem must not become a suffix
     _script(
         "stability_map.py", "--N", 16, "--t-end", 0.2, "--phis", "0.1", "--cases", "puller_g1",
         "--levels", "none", "--integrators", "euler,heun", "--dts", "0.01,0.05", "--out", stem,
         cwd=out,
     )  # fmt: skip
-    return stem.with_suffix(".csv")
+    assert (out / "stability_phi0.1.md").exists()
+    return out / "stability_phi0.1.csv"
 
 
 @pytest.fixture(scope="module")
