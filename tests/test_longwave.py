@@ -132,7 +132,7 @@ def test_preconditioner_is_the_inverse_of_its_block_definition(with_near):
         A = A + near.close_R_FU(2.1).toarray()
     solver._schur = _Exact(A)
     solver._long_wave(x, box, 0.05, 1)
-    assert solver.modes > 0
+    assert solver.modes > 16  # several blocks of columns: the mirrored Ũᵀ Z blocks too
     U, C = long_wave_modes(x, box, min_eigenvalue=0.05, nmax=1)
     P = _dense_preconditioner(solver, A, U, C)
     r = np.random.default_rng(0).standard_normal(17 * N)

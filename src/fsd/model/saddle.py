@@ -146,20 +146,28 @@ class SaddlePointSolver:
         assert np.all(SELF_MOBILITY[:3] == 1.0)  # D = 1 on the force slots
         ic = self._schur
         force_rows = (6 * np.arange(n)[:, None] + np.arange(3)[None, :]).ravel()
-        at = ic.position[force_rows]  # where the force rows sit in the IC order
-        UtZ = np.empty((r, r))
+        at = np.ascontiguousarray(ic.position[force_rows])  # force rows in the IC order
+        # Ũᵀ Z is symmetric (Z = (L Lᵀ)⁻¹ Ũ): the blocks on and above the
+        # diagonal are computed, the rest mirrored
+        UtZ = np.zeros((r, r))
         step = max(1, COLUMNS_PER_SWEEP // 4)  # wave vectors per block (4 columns each)
+        B = None
         for m0 in range(0, basis.nk, step):
             m1 = min(basis.nk, m0 + step)
             c = 4 * (m1 - m0)
-            B = np.zeros((6 * n, c))
-            B[at] = basis.dense(m0, m1).reshape(3 * n, c)
+            if B is None or B.shape[1] != c:
+                B = np.zeros((6 * n, c))  # only the force rows are ever written
+            basis.scatter(m0, m1, at, B)
             Zf = ic.solve_in_order(B)[at]
-            UtZ[:, 4 * m0 : 4 * m1] = basis.project_columns(Zf.reshape(n, 3, c))
+            UtZ[: 4 * m1, 4 * m0 : 4 * m1] = basis.project_columns(Zf.reshape(n, 3, c), m1)
+        UtZ += UtZ.T
+        for m0 in range(0, basis.nk, step):  # the diagonal blocks were added twice
+            b = slice(4 * m0, 4 * min(basis.nk, m0 + step))
+            UtZ[b, b] *= 0.5
         Winv = np.diag(1.0 / basis.C) + basis.gram()
         self._basis = basis
         self._W = np.linalg.inv(Winv)
-        self._Qinv = np.linalg.inv(Winv - 0.5 * (UtZ + UtZ.T))  # Q = W⁻¹ − Ũᵀ Z
+        self._Qinv = np.linalg.inv(Winv - UtZ)  # Q = W⁻¹ − Ũᵀ Z
         self.modes = r
 
     # -- the operator --------------------------------------------------------

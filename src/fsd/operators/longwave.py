@@ -28,6 +28,8 @@ import math
 
 import numpy as np
 
+from ..kernels.longwave import scatter_columns
+
 #: 1/η in units where 6πηa = 1 and a = 1
 INV_ETA = 6.0 * math.pi
 
@@ -114,12 +116,19 @@ class LongWaveBasis:
         EE = np.einsum("mbd,nqd->mbnq", self._E, self._E)
         return np.einsum("manc,mbnq->mabncq", TT, EE).reshape(self.r, self.r)
 
-    def project_columns(self, F) -> np.ndarray:
-        """Uᵀ F for a block of force columns F (N, 3, c): (r, c)."""
+    def project_columns(self, F, m_end: int | None = None) -> np.ndarray:
+        """Uᵀ F for a block of force columns F (N, 3, c): (r, c); with ``m_end``
+        only the rows of wave vectors m < m_end, (4 m_end, c)."""
         F = np.asarray(F)
         c = F.shape[2]
-        P = (self._T2.T @ F.reshape(self.n, 3 * c)).reshape(self.nk, 2, 3, c)
-        return np.einsum("mbd,madc->mabc", self._E, P).reshape(self.r, c)
+        m = self.nk if m_end is None else int(m_end)
+        P = (self._T2[:, : 2 * m].T @ F.reshape(self.n, 3 * c)).reshape(m, 2, 3, c)
+        return np.einsum("mbd,madc->mabc", self._E[:m], P).reshape(4 * m, c)
+
+    def scatter(self, m0: int, m1: int, rows, B) -> None:
+        """Columns 4 m0 … 4 m1 of U written into rows ``rows`` (3N: particle p,
+        direction d at 3p + d) of B (·, 4 (m1 − m0)); other rows untouched."""
+        scatter_columns(self._T, self._E, int(m0), int(m1), rows, B)
 
 
 def long_wave_basis(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2) -> LongWaveBasis:
