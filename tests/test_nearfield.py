@@ -268,3 +268,42 @@ def test_anchor9_extensional_axis_pair_separates_slower_than_affine():
         assert 0 < rel < affine, s
         hindrance.append(1 - rel / affine)
     assert hindrance[0] > hindrance[1] > hindrance[2] > 0  # stronger near contact
+
+
+def test_threaded_fill_matches_the_serial_one_and_leaves_no_stale_blocks():
+    """From N = 1024 on two threads each pair writes its own off-diagonal slots
+    and the diagonal parts go through per-thread sums, with no zeroing of the
+    reused storage: the operator must equal the serial build exactly (to
+    rounding), also after an update to another configuration."""
+    import numba
+
+    from fsd.runs.packing import random_packing
+
+    x, _, box = random_packing(1024, 0.4, seed=2)
+    box = fsd.Box(box.L, 0.3)
+    y = box.wrap(x + 0.3 * np.random.default_rng(1).normal(size=x.shape))
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        serial_x = NearField(x, box)
+        serial_y = NearField(y, box)
+        assert not serial_y.threaded_fill
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        if numba.get_num_threads() < 2:
+            pytest.skip("numba has one thread here")
+        nf = NearField(x, box)
+        assert nf.threaded_fill
+        for ser in (serial_x, serial_y):
+            if ser is serial_y:
+                nf.update(y, box)  # storage reused, not zeroed
+            for m, ref in zip(
+                (nf.R_FU, nf.R_FE, nf.R_SU, nf.R_SE), (ser.R_FU, ser.R_FE, ser.R_SU, ser.R_SE)
+            ):
+                assert np.array_equal(m.indices, ref.indices)
+                scale = np.abs(ref.data).max()
+                assert np.abs(m.data - ref.data).max() <= 1e-13 * scale
+            close = nf.close_R_FU(2.1)
+            assert nf.threaded_fill
+            assert np.abs((close - ser.close_R_FU(2.1)).toarray()).max() <= 1e-13 * scale
+    finally:
+        numba.set_num_threads(before)

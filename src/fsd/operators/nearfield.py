@@ -21,15 +21,51 @@ against a numba matrix-free product in ``bench/bench_nearfield.py``; BSR is used
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 import scipy.sparse as sp
-from numba import njit
+from numba import njit, prange
 
 from ..kernels import lubrication as _lub
 from . import resistance as _res
 
 #: Pairs closer than this feed the preconditioner's near-contact R_FU (physics.md §4).
 R_PRECOND = 2.1
+#: From this N the blocks are filled on numba's threads (when it has more than one).
+PARALLEL_THRESHOLD = 1024
+
+
+@njit(cache=True)
+def _pair_block(
+    p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B, sc, blk, du
+):
+    """The 22×22 lubrication block of pair p into blk (sc, du: scratch)."""
+    s = r[p]
+    for k in range(3):
+        du[k] = d[p, k] / s
+    _lub.lubrication_scalars(
+        s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, sc
+    )
+    _lub.pair_resistance_fast(du, sc, B, blk)
+
+
+@njit(cache=True)
+def _put(blk, ro, co, q, dFU, dFE, dSU, dSE, add):
+    """Write (or add) the 11×11 part (ro, co) of blk into block slot q."""
+    for a in range(6):
+        for b in range(6):
+            v = blk[ro + a, co + b]
+            dFU[q, a, b] = dFU[q, a, b] + v if add else v
+        for b in range(5):
+            v = blk[ro + a, co + 6 + b]
+            dFE[q, a, b] = dFE[q, a, b] + v if add else v
+    for a in range(5):
+        for b in range(6):
+            v = blk[ro + 6 + a, co + b]
+            dSU[q, a, b] = dSU[q, a, b] + v if add else v
+        for b in range(5):
+            v = blk[ro + 6 + a, co + 6 + b]
+            dSE[q, a, b] = dSE[q, a, b] + v if add else v
 
 
 @njit(cache=True)
@@ -61,34 +97,64 @@ def _fill_blocks(
     sc = np.empty(22)
     blk = np.empty((22, 22))
     du = np.empty(3)
+    for p in range(r.shape[0]):
+        _pair_block(
+            p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf,
+            B, sc, blk, du,
+        )  # fmt: skip
+        _put(blk, 0, 0, pos_ii[p], dFU, dFE, dSU, dSE, True)
+        _put(blk, 0, 11, pos_ij[p], dFU, dFE, dSU, dSE, True)
+        _put(blk, 11, 0, pos_ji[p], dFU, dFE, dSU, dSE, True)
+        _put(blk, 11, 11, pos_jj[p], dFU, dFE, dSU, dSE, True)
+
+
+@njit(cache=True, parallel=True)
+def _fill_blocks_parallel(
+    d, r, i, j, pos_ij, pos_ji, diag, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0,
+    hs, coef_rinf, B, dFU, dFE, dSU, dSE, acc,
+):  # fmt: skip
+    """``_fill_blocks`` on threads, for pairs that each own their two off-diagonal
+    slots (no repeated images, no self pairs): those are written directly;
+    each thread sums its pairs' diagonal parts into its own acc[t] (n, 11, 11),
+    and a pass over particles adds the acc[t] into the diagonal slots ``diag``.
+    Every slot is written, so the block arrays need no zeroing."""
+    nt = acc.shape[0]
     npairs = r.shape[0]
-    for p in range(npairs):
-        s = r[p]
-        for k in range(3):
-            du[k] = d[p, k] / s
-        _lub.lubrication_scalars(
-            s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, sc
-        )
-        _lub.pair_resistance_fast(du, sc, B, blk)
-        for part in range(4):
-            if part == 0:
-                q, ro, co = pos_ii[p], 0, 0
-            elif part == 1:
-                q, ro, co = pos_ij[p], 0, 11
-            elif part == 2:
-                q, ro, co = pos_ji[p], 11, 0
-            else:
-                q, ro, co = pos_jj[p], 11, 11
-            for a in range(6):
-                for b in range(6):
-                    dFU[q, a, b] += blk[ro + a, co + b]
-                for b in range(5):
-                    dFE[q, a, b] += blk[ro + a, co + 6 + b]
-            for a in range(5):
-                for b in range(6):
-                    dSU[q, a, b] += blk[ro + 6 + a, co + b]
-                for b in range(5):
-                    dSE[q, a, b] += blk[ro + 6 + a, co + 6 + b]
+    for t in prange(nt):
+        sc = np.empty(22)
+        blk = np.empty((22, 22))
+        du = np.empty(3)
+        A = acc[t]
+        A[:] = 0.0
+        for p in range(t * npairs // nt, (t + 1) * npairs // nt):
+            _pair_block(
+                p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs,
+                coef_rinf, B, sc, blk, du,
+            )  # fmt: skip
+            _put(blk, 0, 11, pos_ij[p], dFU, dFE, dSU, dSE, False)
+            _put(blk, 11, 0, pos_ji[p], dFU, dFE, dSU, dSE, False)
+            a, b = i[p], j[p]
+            for u in range(11):
+                for v in range(11):
+                    A[a, u, v] += blk[u, v]
+                    A[b, u, v] += blk[11 + u, 11 + v]
+    for k in prange(diag.shape[0]):
+        tot = np.zeros((11, 11))
+        for t in range(nt):
+            for u in range(11):
+                for v in range(11):
+                    tot[u, v] += acc[t, k, u, v]
+        _put(tot, 0, 0, diag[k], dFU, dFE, dSU, dSE, False)
+
+
+@njit(cache=True)
+def _diagonal_slots(indptr, indices):
+    """Slot of block (k, k) in each block row k."""
+    n = indptr.shape[0] - 1
+    out = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        out[k] = _find(indices, indptr[k], indptr[k + 1], k)
+    return out
 
 
 @njit(cache=True)
@@ -220,15 +286,16 @@ class NearField:
         self.R_FU, self.R_FE, self.R_SU, self.R_SE = self._assemble(None, reuse=True)
         return self
 
-    def _buffers(self, nb, reuse):
+    def _buffers(self, nb, reuse, zero=True):
         shapes = ((6, 6), (6, 5), (5, 6), (5, 5))
         if reuse and self._storage is not None and self._storage[0].shape[0] >= nb:
             bufs = [a[:nb] for a in self._storage]
-            for a in bufs:
-                a.fill(0.0)
+            if zero:
+                for a in bufs:
+                    a.fill(0.0)
             return bufs
         cap = nb + nb // 10 + 16 if reuse else nb
-        store = [np.zeros((cap,) + s) for s in shapes]
+        store = [(np.zeros if zero else np.empty)((cap,) + s) for s in shapes]
         if reuse:
             self._storage = store
         return [a[:nb] for a in store]
@@ -242,25 +309,27 @@ class NearField:
             i, j, d, r = pl.i[mask], pl.j[mask], pl.d[mask], pl.r[mask]
         indptr, indices, pii, pij, pji, pjj = _structure(n, i, j)
         nb = indices.shape[0]
-        dFU, dFE, dSU, dSE = self._buffers(nb, reuse)
         _, lu = _res.interpolants()
-        _fill_blocks(
-            np.ascontiguousarray(d, dtype=np.float64),
-            np.ascontiguousarray(r, dtype=np.float64),
-            pii,
-            pij,
-            pji,
-            pjj,
-            self.h_min,
-            self.r_lub,
-            *lu.args(),
-            _lub.BASIS,
-            _lub.EPS,
-            dFU,
-            dFE,
-            dSU,
-            dSE,
-        )
+        d = np.ascontiguousarray(d, dtype=np.float64)
+        r = np.ascontiguousarray(r, dtype=np.float64)
+        nt = numba.get_num_threads()
+        # threads: when every pair owns its two off-diagonal slots (no pair
+        # repeated by images, no particle paired with its own image)
+        self.threaded_fill = nt > 1 and n >= PARALLEL_THRESHOLD and nb == n + 2 * len(r)
+        if self.threaded_fill:
+            dFU, dFE, dSU, dSE = self._buffers(nb, reuse, zero=False)
+            _fill_blocks_parallel(
+                d, r, np.ascontiguousarray(i, dtype=np.int64),
+                np.ascontiguousarray(j, dtype=np.int64), pij, pji,
+                _diagonal_slots(indptr, indices), self.h_min, self.r_lub, *lu.args(),
+                _lub.BASIS, dFU, dFE, dSU, dSE, np.empty((nt, n, 11, 11)),
+            )  # fmt: skip
+        else:
+            dFU, dFE, dSU, dSE = self._buffers(nb, reuse)
+            _fill_blocks(
+                d, r, pii, pij, pji, pjj, self.h_min, self.r_lub, *lu.args(), _lub.BASIS,
+                _lub.EPS, dFU, dFE, dSU, dSE,
+            )  # fmt: skip
 
         def bsr(data, R, C):
             return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C), copy=False)
