@@ -115,6 +115,23 @@ def test_pairs_match_brute_force(tilt, L, rc, search):
     assert np.all(pl.r < rc)
 
 
+@pytest.mark.parametrize("tilt", [0.0, 0.37])
+def test_within_is_the_search_at_the_smaller_cutoff(tilt):
+    b = Box((7.0, 8.0, 6.5), tilt)
+    x = b.wrap(np.random.default_rng(8).uniform(0, 8, (40, 3)))
+    wide = b.pairs(x, 5.5)
+    for rc in (2.2, 4.0, 5.5):
+        sub = wide.within(rc)
+        got = {
+            (int(i), int(j), tuple(int(v) for v in m)) for i, j, m in zip(sub.i, sub.j, sub.image)
+        }
+        assert got == brute_pairs(b, x, rc)
+        assert sub.cutoff == rc and np.all(sub.r < rc)
+        assert np.allclose(sub.d, x[sub.j] + sub.image @ b.lattice.T - x[sub.i])
+    with pytest.raises(ValueError):
+        wide.within(6.0)  # beyond what was searched
+
+
 def test_self_images_when_cutoff_exceeds_box():
     b = Box(3.0)
     pl = b.pairs(np.array([[1.0, 1.0, 1.0]]), 3.5)

@@ -307,3 +307,16 @@ def test_threaded_fill_matches_the_serial_one_and_leaves_no_stale_blocks():
             assert np.abs((close - ser.close_R_FU(2.1)).toarray()).max() <= 1e-13 * scale
     finally:
         numba.set_num_threads(before)
+
+
+def test_a_wider_pair_list_gives_the_same_operator():
+    """NearField(pairs=...) with the far field's wider list equals its own search;
+    a list narrower than r_lub is not used."""
+    box = fsd.Box((9.0, 9.5, 8.5), 0.2)
+    x = _spread(30, box, seed=5)
+    own = NearField(x, box)
+    shared = NearField(x, box, pairs=box.pairs(x, 6.3))
+    assert len(shared.pairs) == len(own.pairs)
+    assert np.allclose(shared.dense(), own.dense(), rtol=0, atol=1e-13 * np.abs(own.dense()).max())
+    narrow = NearField(x, box, pairs=box.pairs(x, 3.0))
+    assert len(narrow.pairs) == len(own.pairs)  # searched again at r_lub

@@ -39,6 +39,17 @@ class PairList:
     def __len__(self) -> int:
         return int(self.i.shape[0])
 
+    def within(self, cutoff: float) -> PairList:
+        """The pair images closer than ``cutoff`` (≤ this list's cutoff)."""
+        cutoff = float(cutoff)
+        if not 0 < cutoff <= self.cutoff:
+            raise ValueError(f"within: cutoff must be in (0, {self.cutoff}], got {cutoff}")
+        keep = self.r * self.r < cutoff * cutoff  # the search's own test, r² < rc²
+        return PairList(
+            i=self.i[keep], j=self.j[keep], d=self.d[keep], r=self.r[keep],
+            image=self.image[keep], cutoff=cutoff,
+        )  # fmt: skip
+
 
 class Box:
     """A periodic box of side lengths ``L`` with Lees–Edwards tilt ``tilt``."""

@@ -123,7 +123,9 @@ def solve(
         # costs wake-ups (saddle.one_blas_thread); the kernels keep `threads`
         with one_blas_thread():
             far = FarFieldMobility(x, box, tol=tol, xi=xi, threads=threads)
-            near = NearField(x, box, **(lubrication or {})) if model == "fsd" else None
+            near = None
+            if model == "fsd":  # the far field's pair list serves when it reaches r_lub
+                near = NearField(x, box, pairs=far.pairs, **(lubrication or {}))
             solver = SaddlePointSolver(far, near)
             res = solver.solve(
                 pack(Einf[None] + Es), np.concatenate([F, L], axis=1), tol=tol, x0=x0

@@ -264,7 +264,9 @@ class NearField:
     object before an update are overwritten by it.
     """
 
-    def __init__(self, positions, box, *, r_lub: float = _res.R_LUB, h_min: float = _res.H_MIN):
+    def __init__(
+        self, positions, box, *, r_lub: float = _res.R_LUB, h_min: float = _res.H_MIN, pairs=None
+    ):
         s_tab = _res.load_tables()[0]
         if not 2.0 < r_lub <= s_tab[-1]:
             raise ValueError(f"NearField: r_lub must be in (2, {s_tab[-1]}], got {r_lub}")
@@ -273,15 +275,23 @@ class NearField:
         self.r_lub = float(r_lub)
         self.h_min = float(h_min)
         self._storage = None
-        self.update(positions, box)
+        self.update(positions, box, pairs=pairs)
 
-    def update(self, positions, box=None) -> NearField:
-        """Rebuild for new positions (and optionally a new box, e.g. a new tilt)."""
+    def update(self, positions, box=None, pairs=None) -> NearField:
+        """Rebuild for new positions (and optionally a new box, e.g. a new tilt).
+
+        ``pairs``: a ``Box.pairs`` list of these positions in this box, searched
+        with any cutoff (the far field's, say); it is used, instead of a new
+        search, when its cutoff is at least ``r_lub``.
+        """
         x = np.ascontiguousarray(np.atleast_2d(np.asarray(positions, dtype=np.float64)))
         if box is not None:
             self.box = box
         self.n = x.shape[0]
-        self.pairs = self.box.pairs(x, self.r_lub)
+        if pairs is not None and pairs.cutoff >= self.r_lub:
+            self.pairs = pairs.within(self.r_lub)
+        else:
+            self.pairs = self.box.pairs(x, self.r_lub)
         self.min_distance = float(self.pairs.r.min()) if len(self.pairs) else np.inf
         self.R_FU, self.R_FE, self.R_SU, self.R_SE = self._assemble(None, reuse=True)
         return self
