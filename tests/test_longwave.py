@@ -8,9 +8,16 @@ Woodbury forms of the preconditioner).
 import numpy as np
 import pytest
 
+from fsd import Box
 from fsd.model.saddle import SELF_MOBILITY, SaddlePointSolver
 from fsd.operators.farfield import FarFieldMobility
-from fsd.operators.longwave import long_wave_modes, mode_eigenvalue, wave_vectors
+from fsd.operators.longwave import (
+    LongWaveBasis,
+    long_wave_basis,
+    long_wave_modes,
+    mode_eigenvalue,
+    wave_vectors,
+)
 from fsd.operators.nearfield import NearField
 from fsd.runs.packing import random_packing
 
@@ -56,6 +63,20 @@ def test_a_longitudinal_force_wave_has_no_long_wave_flow():
     u = far.matvec(lam.ravel()).reshape(256, 11)[:, :3]
     n = 256 / box.volume
     assert float((u * F).sum() / (F * F).sum()) == pytest.approx(1.0 - 8 * np.pi * n, abs=0.1)
+
+
+@pytest.mark.parametrize("tilt", [0.0, 0.45, -0.3])
+def test_mode_table_products_equal_cos_and_sin(tilt):
+    """The per-direction phase products give cos and sin of k·x (also for
+    positions outside the box, as the far field passes them)."""
+    x, _, box = random_packing(300, 0.2, seed=3)
+    box = Box(box.L, tilt)
+    x = x + np.random.default_rng(2).uniform(-2 * box.L, 2 * box.L, x.shape)
+    fast = long_wave_basis(x, box, min_eigenvalue=0.5, nmax=2)
+    ks = wave_vectors(box, kmax=10.0, nmax=2)[: fast.nk]
+    assert fast.nk > 20 and np.abs(ks).max() > 0
+    slow = LongWaveBasis(x, ks, np.ones(fast.nk))
+    assert np.abs(fast._T - slow._T).max() < 1e-12
 
 
 def test_mode_selection():

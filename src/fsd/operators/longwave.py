@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from ..kernels.longwave import scatter_columns
+from ..kernels.longwave import mode_table, scatter_columns
 
 #: 1/η in units where 6πηa = 1 and a = 1
 INV_ETA = 6.0 * math.pi
@@ -40,23 +40,27 @@ def mode_eigenvalue(k, number_density: float):
     return INV_ETA * number_density * (np.sin(k) / k) ** 2 / k**2
 
 
+def _wave_indices(box, kmax: float, nmax: int) -> tuple[np.ndarray, np.ndarray]:
+    """(k (nk, 3), n (nk, 3) int64) of ``wave_vectors``."""
+    if not kmax > 0 or nmax < 0:
+        raise ValueError(f"wave_vectors: need kmax > 0 and nmax >= 0, got {kmax}, {nmax}")
+    ns = np.array(
+        [n for n in itertools.product(range(-nmax, nmax + 1), repeat=3) if n > (0, 0, 0)],
+        dtype=np.int64,
+    ).reshape(-1, 3)  # one of each ±n, and not n = 0
+    ks = ns @ box.reciprocal.T
+    kk = np.sqrt(np.einsum("md,md->m", ks, ks))
+    keep = np.nonzero(kk <= kmax)[0]
+    order = keep[np.argsort(kk[keep], kind="stable")]
+    return np.ascontiguousarray(ks[order]), np.ascontiguousarray(ns[order])
+
+
 def wave_vectors(box, *, kmax: float, nmax: int) -> np.ndarray:
     """Reciprocal-lattice vectors of a half space with 0 < |k| ≤ kmax and |n|∞ ≤ nmax.
 
     Sorted by |k|; (nk, 3).
     """
-    if not kmax > 0 or nmax < 0:
-        raise ValueError(f"wave_vectors: need kmax > 0 and nmax >= 0, got {kmax}, {nmax}")
-    B = box.reciprocal
-    ks = []
-    for n in itertools.product(range(-nmax, nmax + 1), repeat=3):
-        if n <= (0, 0, 0):  # one of each ±n, and not n = 0
-            continue
-        k = B @ np.array(n, dtype=np.float64)
-        if np.linalg.norm(k) <= kmax:
-            ks.append(k)
-    ks = np.array(ks, dtype=np.float64).reshape(-1, 3)
-    return ks[np.argsort(np.linalg.norm(ks, axis=1), kind="stable")]
+    return _wave_indices(box, kmax, nmax)[0]
 
 
 def _transverse(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -77,15 +81,25 @@ class LongWaveBasis:
     the preconditioner applies them at every GMRES iteration.
     """
 
-    def __init__(self, x, ks: np.ndarray, coef: np.ndarray):
+    def __init__(self, x, ks: np.ndarray, coef: np.ndarray, *, box=None, ns=None):
+        """``ks`` (nk, 3) and C per wave vector; with ``box`` and the integer
+        indices ``ns`` of ks = B n (B its reciprocal basis) the cosines and
+        sines come from products of per-direction phase factors
+        (``kernels.longwave.mode_table``) instead of one cos and sin each."""
         x = np.asarray(x, dtype=np.float64).reshape(-1, 3)
         self.n = x.shape[0]
         self.nk = nk = ks.shape[0]
         self.r = 4 * nk
         #: C per column
         self.C = np.repeat(np.asarray(coef, dtype=np.float64), 4)
-        phase = x @ ks.T  # (N, nk)
-        self._T = np.ascontiguousarray(np.stack([np.cos(phase), np.sin(phase)], axis=-1))
+        if box is not None and ns is not None and nk:
+            ns = np.ascontiguousarray(ns, dtype=np.int64)
+            theta = np.ascontiguousarray(x @ box.reciprocal)  # θ_pd = b_d·x_p
+            self._T = np.empty((self.n, nk, 2))
+            mode_table(theta, ns, int(np.abs(ns).max()), self._T)
+        else:
+            phase = x @ ks.T  # (N, nk)
+            self._T = np.ascontiguousarray(np.stack([np.cos(phase), np.sin(phase)], axis=-1))
         self._T2 = self._T.reshape(self.n, 2 * nk)
         E = np.empty((nk, 2, 3))
         for m, k in enumerate(ks):
@@ -150,10 +164,10 @@ def long_wave_basis(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2) -> Lo
     for _ in range(60):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if mode_eigenvalue(mid, density) >= min_eigenvalue else (lo, mid)
-    ks = wave_vectors(box, kmax=lo, nmax=nmax)
+    ks, ns = _wave_indices(box, lo, nmax)
     kk = np.linalg.norm(ks, axis=1)
     coef = 2.0 * INV_ETA * (np.sin(kk) / kk) ** 2 / (box.volume * kk * kk)
-    return LongWaveBasis(x, ks, coef)
+    return LongWaveBasis(x, ks, coef, box=box, ns=ns)
 
 
 def long_wave_modes(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2):
