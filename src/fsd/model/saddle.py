@@ -234,7 +234,7 @@ class SaddlePointSolver:
         if x0 is not None and np.shape(x0) != (self.size,):
             raise ValueError(f"SaddlePointSolver: x0 must have length {self.size}")
         # with right preconditioning the Arnoldi estimate is the residual of
-        # K z = b itself (to rounding; tests/test_saddle.py checks it against
+        # K z = b itself (to rounding; tests/test_fsd_solve.py checks it against
         # ‖b − K z‖), so no extra product is spent on checking it: that was
         # one of the four products of a warm-started solve
         z, iterations, res = gmres(
