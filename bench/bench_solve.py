@@ -70,7 +70,7 @@ def one_point(N, phi, tol, threads, seed=1, plain=True, repeats=1):
         t0 = time.perf_counter()
         far = FarFieldMobility(x, box, tol=tol, threads=threads)
         t1 = time.perf_counter()
-        near = NearField(x, box)
+        near = NearField(x, box, pairs=far.pairs)  # as fsd.solve: the far field's pairs
         t2 = time.perf_counter()
         solver = SaddlePointSolver(far, near)
         t3 = time.perf_counter()
@@ -107,9 +107,8 @@ def one_point(N, phi, tol, threads, seed=1, plain=True, repeats=1):
     best = math.inf
     for _ in range(max(1, repeats)):
         t0 = time.perf_counter()
-        solver1 = SaddlePointSolver(
-            FarFieldMobility(x1, box1, tol=tol, threads=threads), NearField(x1, box1)
-        )
+        far1 = FarFieldMobility(x1, box1, tol=tol, threads=threads)
+        solver1 = SaddlePointSolver(far1, NearField(x1, box1, pairs=far1.pairs))
         res1 = solver1.solve(Et, F, tol=tol, x0=res.z)
         best = min(best, time.perf_counter() - t0)
     row.update(warm_step_s=best, warm_iterations=res1.iterations)

@@ -27,6 +27,12 @@
 #   euler dt = 0.001 reference for eta_r, Phi_int and <p_x p_y> in the
 #   reduced stability map (bench/stability_map.py, N = 64-128, short runs;
 #   issue 6), at 12.5x fewer solves; the adaptive steps are never longer.
+#   Medium map (N = 128, t_end = 16, bench/README.md): at phi = 0.1 fixed heun
+#   at 0.025 and 0.05 is within two standard errors in every case; at
+#   phi = 0.4 fixed heun at 0.025 overlaps at gamma-dot = 3, while this
+#   adaptive setting stayed stable and within two standard errors in every
+#   sheared case, at 81 (gamma-dot = 1) to 149 (gamma-dot = 3) solves per
+#   unit time, 6.7-12.4x fewer than euler at 0.001.
 # Run lengths are set by the 3-hour budget: t_end = 20 is 4 tau_a for B2 = 0.2
 # shakers (1 tau_a for B2 = 0.05, whose points are the least converged), 60 is
 # 0.4-4 tau_r for the ABPs.

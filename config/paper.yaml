@@ -13,10 +13,12 @@
 # every `*_every` by 25 and every runtime by about 6.  Runtimes below: 0.8 s per
 # solve at N = 1024 measured on 2 threads (bench/bench_solve.py), up to twice
 # heun's steps (the adaptive safety net), and a factor of two to spare.  Since
-# the long-wave preconditioner and passive OpenMP waiting (2026-12-15) a solve
-# at N = 1024 takes 0.17-0.23 s (phi = 0.1-0.4, bench/README.md), so the
-# runtimes are about four times longer than needed; they were left as they
-# are (a longer request costs queue time, a shorter one can lose a run).
+# the long-wave preconditioner, passive OpenMP waiting and the build changes of
+# 2026-12-15 a solve from zero at N = 1024 takes 0.15-0.21 s and a warm-started
+# solve in a run (operators included) 0.05-0.07 s (phi = 0.1-0.4,
+# bench/README.md), so the runtimes are several times longer than needed; they
+# were left as they are (a longer request costs queue time, a shorter one can
+# lose a run).
 #
 # Shear-rate grid.  The tables give only "gamma-dot in [0, 3]".  Reconstruction:
 # 0 (the rest state every Phi_0, Pi_0 and D0 normalisation needs), then a 1-2-5
