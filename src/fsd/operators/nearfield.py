@@ -35,7 +35,7 @@ R_PRECOND = 2.1
 PARALLEL_THRESHOLD = 1024
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # in the per-pair loops
 def _pair_block(
     p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B, sc, blk, du
 ):
@@ -49,23 +49,34 @@ def _pair_block(
     _lub.pair_resistance_fast(du, sc, B, blk)
 
 
-@njit(cache=True)
-def _put(blk, ro, co, q, dFU, dFE, dSU, dSE, add):
-    """Write (or add) the 11×11 part (ro, co) of blk into block slot q."""
+@njit(cache=True, inline="always")  # in the per-pair loops
+def _add_part(blk, ro, co, q, dFU, dFE, dSU, dSE):
+    """Add the 11×11 part (ro, co) of blk to block slot q."""
     for a in range(6):
         for b in range(6):
-            v = blk[ro + a, co + b]
-            dFU[q, a, b] = dFU[q, a, b] + v if add else v
+            dFU[q, a, b] += blk[ro + a, co + b]
         for b in range(5):
-            v = blk[ro + a, co + 6 + b]
-            dFE[q, a, b] = dFE[q, a, b] + v if add else v
+            dFE[q, a, b] += blk[ro + a, co + 6 + b]
     for a in range(5):
         for b in range(6):
-            v = blk[ro + 6 + a, co + b]
-            dSU[q, a, b] = dSU[q, a, b] + v if add else v
+            dSU[q, a, b] += blk[ro + 6 + a, co + b]
         for b in range(5):
-            v = blk[ro + 6 + a, co + 6 + b]
-            dSE[q, a, b] = dSE[q, a, b] + v if add else v
+            dSE[q, a, b] += blk[ro + 6 + a, co + 6 + b]
+
+
+@njit(cache=True, inline="always")  # in the per-pair loops
+def _set_part(blk, ro, co, q, dFU, dFE, dSU, dSE):
+    """Write the 11×11 part (ro, co) of blk into block slot q."""
+    for a in range(6):
+        for b in range(6):
+            dFU[q, a, b] = blk[ro + a, co + b]
+        for b in range(5):
+            dFE[q, a, b] = blk[ro + a, co + 6 + b]
+    for a in range(5):
+        for b in range(6):
+            dSU[q, a, b] = blk[ro + 6 + a, co + b]
+        for b in range(5):
+            dSE[q, a, b] = blk[ro + 6 + a, co + 6 + b]
 
 
 @njit(cache=True)
@@ -87,7 +98,6 @@ def _fill_blocks(
     hs,
     coef_rinf,
     B,
-    eps,
     dFU,
     dFE,
     dSU,
@@ -102,10 +112,16 @@ def _fill_blocks(
             p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf,
             B, sc, blk, du,
         )  # fmt: skip
-        _put(blk, 0, 0, pos_ii[p], dFU, dFE, dSU, dSE, True)
-        _put(blk, 0, 11, pos_ij[p], dFU, dFE, dSU, dSE, True)
-        _put(blk, 11, 0, pos_ji[p], dFU, dFE, dSU, dSE, True)
-        _put(blk, 11, 11, pos_jj[p], dFU, dFE, dSU, dSE, True)
+        for part in range(4):  # one loop body, not four inlined copies
+            if part == 0:
+                q, ro, co = pos_ii[p], 0, 0
+            elif part == 1:
+                q, ro, co = pos_ij[p], 0, 11
+            elif part == 2:
+                q, ro, co = pos_ji[p], 11, 0
+            else:
+                q, ro, co = pos_jj[p], 11, 11
+            _add_part(blk, ro, co, q, dFU, dFE, dSU, dSE)
 
 
 @njit(cache=True, parallel=True)
@@ -131,8 +147,8 @@ def _fill_blocks_parallel(
                 p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs,
                 coef_rinf, B, sc, blk, du,
             )  # fmt: skip
-            _put(blk, 0, 11, pos_ij[p], dFU, dFE, dSU, dSE, False)
-            _put(blk, 11, 0, pos_ji[p], dFU, dFE, dSU, dSE, False)
+            _set_part(blk, 0, 11, pos_ij[p], dFU, dFE, dSU, dSE)
+            _set_part(blk, 11, 0, pos_ji[p], dFU, dFE, dSU, dSE)
             a, b = i[p], j[p]
             for u in range(11):
                 for v in range(11):
@@ -144,7 +160,7 @@ def _fill_blocks_parallel(
             for u in range(11):
                 for v in range(11):
                     tot[u, v] += acc[t, k, u, v]
-        _put(tot, 0, 0, diag[k], dFU, dFE, dSU, dSE, False)
+        _set_part(tot, 0, 0, diag[k], dFU, dFE, dSU, dSE)
 
 
 @njit(cache=True)
@@ -338,7 +354,7 @@ class NearField:
             dFU, dFE, dSU, dSE = self._buffers(nb, reuse)
             _fill_blocks(
                 d, r, pii, pij, pji, pjj, self.h_min, self.r_lub, *lu.args(), _lub.BASIS,
-                _lub.EPS, dFU, dFE, dSU, dSE,
+                dFU, dFE, dSU, dSE,
             )  # fmt: skip
 
         def bsr(data, R, C):
