@@ -270,21 +270,29 @@ def test_wide_box_large_tilt_matches_direct():
     assert _rel(ff.FarFieldMobility(x, box, tol=1e-4).matvec(y), M @ y) < 1e-4
 
 
+@pytest.mark.parametrize("all_threaded", [False, True])
 @pytest.mark.parametrize("tilt", [0.0, 0.3])
-def test_threaded_apply_matches_direct_and_serial(config, direct, tilt):
-    """threads = 2 (threaded spread, interpolation and pair sum): the same M∞
-    as direct Ewald to ε, and as the serial path to rounding."""
+def test_threaded_apply_matches_direct_and_serial(config, direct, tilt, all_threaded, monkeypatch):
+    """threads = 2: the same M∞ as direct Ewald to ε, and as the serial path to
+    rounding; with the small-problem thresholds at their defaults (serial
+    spreading and FFT at this size) and at zero (every stage threaded)."""
     import numba
 
+    if all_threaded:
+        monkeypatch.setattr(ff, "SPREAD_SERIAL_MAX_N", 0)
+        monkeypatch.setattr(ff, "FFT_SERIAL_MAX_NODES", 0)
     x, L = config
     box = Box((L, L, L), tilt)
     y = np.random.default_rng(3).standard_normal(11 * len(x))
     before = numba.get_num_threads()
     numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
     try:
-        threaded = ff.FarFieldMobility(x, box, tol=1e-3, threads=2).matvec(y)
+        op = ff.FarFieldMobility(x, box, tol=1e-3, threads=2)
+        threaded = op.matvec(y)
     finally:
         numba.set_num_threads(before)
+    assert op._spread_threaded == all_threaded
+    assert (op.fft_threads == 2) == all_threaded
     serial = ff.FarFieldMobility(x, box, tol=1e-3, threads=1).matvec(y)
     assert _rel(threaded, direct(tilt) @ y) < 1e-3
     assert _rel(threaded, serial) < 1e-13

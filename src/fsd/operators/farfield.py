@@ -38,6 +38,15 @@ P_EXTRA = 0
 S_MARGIN = 3.0
 #: Edge (in grid nodes) of the tiles that order the particles.
 TILE = 8
+#: With threads > 1, the stages whose threads do not pay off on small problems
+#: stay serial (measured stage by stage on the 2-core machine of bench/README.md,
+#: φ = 0.3, ε = 1e-3, "Far field" there): FFTW on one thread for grids of at
+#: most this many nodes (two threads took 0.43 against 0.27 ms per FFT pair on
+#: the 20×24×20 grid of N = 256, and were ahead from 24×27×24, N = 512, on) ...
+FFT_SERIAL_MAX_NODES = 12_000
+#: ... and the spreading serial up to this N (its per-thread grids and their
+#: sum cost more than the second thread saves: 0.52 against 0.44 ms at N = 256)
+SPREAD_SERIAL_MAX_N = 512
 
 
 _TABLES: dict = {}
@@ -296,16 +305,21 @@ class FarFieldMobility:
             self._start, self._u, self._start1, self._u1, self._gx, self._gy, self._gz,
         )  # fmt: skip
         self._stencil = (self._start, self._u, self._start1, self._u1, self._gx, self._gy, self._gz)
-        self._rarr, self._carr, self._fwd, self._bwd = _plans(p.grid, self.threads)
+        small = int(np.prod(p.grid)) <= FFT_SERIAL_MAX_NODES
+        self.fft_threads = 1 if small else self.threads
+        self._rarr, self._carr, self._fwd, self._bwd = _plans(p.grid, self.fft_threads)
         self._mult = _multipliers(
             tuple(float(v) for v in box.L), float(box.tilt), p.grid, p.xi, p.eta
         )
         self._basis = np.ascontiguousarray(tensors.BASIS)
-        # threads > 1: spreading, interpolation and the pair sum run threaded too, with
-        # one grid and one (U, G) buffer per thread (the FFTs use FFTW's threads)
+        # threads > 1: interpolation and the pair sum run threaded, and so does the
+        # spreading above SPREAD_SERIAL_MAX_N, with one grid and one (U, G) buffer
+        # per thread (the FFTs use FFTW's threads above FFT_SERIAL_MAX_NODES)
         T = self.threads
-        if T > 1:
+        self._spread_threaded = T > 1 and n > SPREAD_SERIAL_MAX_N
+        if self._spread_threaded:
             self._grids = np.empty((T, *self._rarr.shape))
+        if T > 1:
             self._Ub = np.empty((T, n, 3))
             self._Gb = np.empty((T, n, 3, 3))
         self.timings = {}
@@ -339,7 +353,7 @@ class FarFieldMobility:
         grid = self._rarr
         grid[...] = 0.0
         par = self.threads > 1
-        if par:
+        if self._spread_threaded:
             sp.spread_parallel(F, D, *self._stencil, *self._h, self._kappa, grid, self._grids)
         else:
             sp.spread(F, D, *self._stencil, *self._h, self._kappa, grid)
