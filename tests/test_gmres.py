@@ -55,3 +55,27 @@ def test_stops_at_maxiter():
     b = np.ones(400)
     x, it, res = gmres(lambda v: A @ v, b, tol=1e-12, restart=10, maxiter=25)
     assert it == 25 and res > 1e-12
+
+
+def test_products_a_cold_start_spends_none_on_its_first_residual(rng):
+    """Cold: one product per iteration (the residual of x = 0 is b); warm: one
+    more, for the residual of x0; a restart computes its true residual."""
+    A, b = system(100, rng)
+    calls = [0]
+
+    def op(v):
+        calls[0] += 1
+        return A @ v
+
+    x, it, _ = gmres(op, b, tol=1e-8, restart=100)
+    assert calls[0] == it > 0
+    assert np.linalg.norm(b - A @ x) <= 1.01e-8 * np.linalg.norm(b)
+    calls[0] = 0
+    x1, it1, _ = gmres(op, b, x0=0.5 * x, tol=1e-8, restart=100)
+    assert calls[0] == it1 + 1
+    assert np.linalg.norm(b - A @ x1) <= 1.01e-8 * np.linalg.norm(b)
+    calls[0] = 0
+    x2, it2, _ = gmres(op, b, tol=1e-8, restart=4, maxiter=400)
+    cycles = -(-it2 // 4)  # iterations in cycles of 4
+    assert calls[0] == it2 + cycles - 1
+    assert np.linalg.norm(b - A @ x2) <= 1.01e-8 * np.linalg.norm(b)

@@ -1,8 +1,9 @@
 """Restarted, right-preconditioned GMRES (Saad & Schultz 1986; Saad,
 "Iterative Methods for Sparse Linear Systems", 2003, §6.5 and §9.3.2).
 
-Arnoldi with classical Gram–Schmidt applied twice (CGS2: two matrix–vector
-BLAS products per iteration instead of a Python loop of dot products), Givens
+Arnoldi with classical Gram–Schmidt (two matrix–vector BLAS products per
+pass instead of a Python loop of dot products), repeated once when the first
+pass cancels most of the vector (the DGKS criterion), Givens
 rotations for the least-squares problem, and right preconditioning, so the
 residual it monitors is the true residual of A x = b.  scipy's ``gmres``
 spent more time in its own bookkeeping than in our operator products at
@@ -17,17 +18,25 @@ import numpy as np
 from scipy.linalg import solve_triangular
 
 
+#: A second Gram–Schmidt pass is made when the first one left less than this
+#: fraction of the vector's norm (Daniel, Gragg, Kaufman & Stewart, Math. Comp.
+#: 30, 772, 1976: 1/√2); otherwise the vector is orthogonal to rounding already.
+REORTHOGONALIZE = 1.0 / math.sqrt(2.0)
+
+
 def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
     """Solve A x = b to ‖b − A x‖ ≤ tol ‖b‖.
 
     ``A`` and ``M`` (the preconditioner inverse, applied on the right) are
     callables on 1-D float64 arrays.  Returns ``(x, iterations, residual)``
     with the relative residual of the Arnoldi estimate; the caller may check
-    the true residual.
+    the true residual.  A cold start (``x0`` None) spends no product on the
+    initial residual, which is b; a warm start spends one.
     """
     b = np.asarray(b, dtype=np.float64)
     n = b.shape[0]
-    x = np.zeros(n) if x0 is None else np.array(x0, dtype=np.float64)
+    cold = x0 is None
+    x = np.zeros(n) if cold else np.array(x0, dtype=np.float64)
     bnorm = float(np.linalg.norm(b))
     if bnorm == 0.0:
         return np.zeros(n), 0, 0.0
@@ -37,7 +46,8 @@ def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
     resid = math.inf
     V = np.empty((m + 1, n))
     while True:
-        r = b - A(x)
+        r = b.copy() if cold else b - A(x)  # at x = 0 the residual is b
+        cold = False
         beta = float(np.linalg.norm(r))
         resid = beta / bnorm
         if beta <= target or total >= maxiter:
@@ -52,12 +62,15 @@ def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
         for j in range(m):
             w = A(M(V[j]) if M is not None else V[j])
             Vj = V[: j + 1]
+            w0 = float(np.linalg.norm(w))
             h = Vj @ w
             w -= h @ Vj
-            h2 = Vj @ w  # second pass: orthogonality to rounding
-            w -= h2 @ Vj
-            h += h2
             hn = float(np.linalg.norm(w))
+            if hn < REORTHOGONALIZE * w0:  # cancellation: a second pass (DGKS)
+                h2 = Vj @ w
+                w -= h2 @ Vj
+                h += h2
+                hn = float(np.linalg.norm(w))
             H[: j + 1, j] = h
             H[j + 1, j] = hn
             for i in range(j):  # earlier rotations on the new column
