@@ -1,6 +1,6 @@
 """Benchmark: assembly and apply time of the sparse lubrication operator (a report, not a test).
 
-Usage: python bench/bench_nearfield.py [--repeat R] [--out results/bench/nearfield.csv]
+Usage: python bench/bench_nearfield.py [--repeat R] [--threads T] [--out results/bench/nearfield.csv]
 
 It also writes ``nearfield_scalars.csv`` next to it: the leave-one-out
 interpolation error of every resistance function (exact and lubrication-only)
@@ -10,7 +10,10 @@ Positions: ``fsd.runs.packing.random_packing`` at phi = 0.45 (cubic box).
 Assembly = ``NearField(positions, box)`` (pair list, 22×22 blocks, four BSR
 matrices), and ``update`` = the same rebuild reusing the block storage (the
 per-step path); the pair-list part is also timed alone.  Apply = (V, E) ↦ (F, S)
-with scipy BSR products and with the numba matrix-free block product.  The
+with scipy BSR products and with the numba matrix-free block product; and
+the product the saddle-point solve makes at every GMRES iteration, R_FU V,
+with scipy (``apply_FU_scipy_s``) and with ``NearField.apply_FU``
+(``apply_FU_s``: threaded from N = 1024 when numba has ``--threads`` > 1).  The
 first call of each kind compiles (or loads) numba kernels and is not counted;
 the median of ``--repeat`` runs is reported.
 """
@@ -29,7 +32,7 @@ from fsd.operators import resistance as res
 from fsd.operators.nearfield import NearField
 from fsd.runs.packing import random_packing
 
-POINTS = [(1024, 0.45), (8192, 0.45)]
+POINTS = [(1024, 0.45), (8192, 0.45), (1024, 0.4), (4096, 0.4), (16384, 0.4)]
 
 
 def _median_time(fn, repeat):
@@ -45,8 +48,10 @@ def main() -> None:
     root = Path(__file__).resolve().parents[1]
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="runs per measurement (median)")
+    ap.add_argument("--threads", type=int, default=numba.get_num_threads(), help="numba threads")
     ap.add_argument("--out", type=Path, default=root / "results" / "bench" / "nearfield.csv")
     args = ap.parse_args()
+    numba.set_num_threads(args.threads)
 
     rows = []
     for N, phi in POINTS:
@@ -63,6 +68,9 @@ def main() -> None:
         nf.apply_matrix_free(V, E)
         bsr = _median_time(lambda nf=nf, V=V, E=E: nf.apply(V, E), 5 * args.repeat)
         free = _median_time(lambda nf=nf, V=V, E=E: nf.apply_matrix_free(V, E), 5 * args.repeat)
+        nf.apply_FU(V)
+        fu_scipy = _median_time(lambda nf=nf, V=V: nf.R_FU @ V, 10 * args.repeat)
+        fu = _median_time(lambda nf=nf, V=V: nf.apply_FU(V), 10 * args.repeat)
         close = _median_time(lambda nf=nf: nf.close_R_FU(), args.repeat)
         nnz = sum(m.nnz for m in (nf.R_FU, nf.R_FE, nf.R_SU, nf.R_SE))
         rows.append(
@@ -82,6 +90,8 @@ def main() -> None:
                 "close_R_FU_s": round(close, 4),
                 "apply_bsr_s": round(bsr, 5),
                 "apply_matrix_free_s": round(free, 5),
+                "apply_FU_scipy_s": round(fu_scipy, 6),
+                "apply_FU_s": round(fu, 6),
                 "numba_threads": numba.get_num_threads(),
             }
         )

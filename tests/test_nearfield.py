@@ -309,6 +309,41 @@ def test_threaded_fill_matches_the_serial_one_and_leaves_no_stale_blocks():
         numba.set_num_threads(before)
 
 
+def test_threaded_R_FU_product_matches_scipy(monkeypatch):
+    """The per-iteration product R_FU V of the saddle-point solve: on two
+    threads from N = 1024 (numba kernel over block rows), below it and on one
+    thread scipy's; both equal scipy's BSR product to rounding."""
+    import numba
+
+    from fsd.operators import nearfield as nfmod
+    from fsd.runs.packing import random_packing
+
+    calls = []
+    kernel = nfmod._bsr6_apply_parallel
+
+    def counting(*a):
+        calls.append(1)
+        return kernel(*a)
+
+    monkeypatch.setattr(nfmod, "_bsr6_apply_parallel", counting)
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        if numba.get_num_threads() < 2:
+            pytest.skip("numba has one thread here")
+        for n, threaded in ((1024, True), (200, False)):
+            x, _, box = random_packing(n, 0.4, seed=3)
+            nf = NearField(x, fsd.Box(box.L, 0.2))
+            V = np.random.default_rng(n).normal(size=6 * n)
+            calls.clear()
+            out = nf.apply_FU(V)
+            assert bool(calls) == threaded
+            ref = nf.R_FU @ V
+            assert np.abs(out - ref).max() <= 1e-13 * np.abs(ref).max()
+    finally:
+        numba.set_num_threads(before)
+
+
 def test_a_wider_pair_list_gives_the_same_operator():
     """NearField(pairs=...) with the far field's wider list equals its own search;
     a list narrower than r_lub is not used."""

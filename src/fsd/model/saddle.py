@@ -183,7 +183,7 @@ class SaddlePointSolver:
         top[:, :6] -= V
         bottom = lam[:, :6].copy()
         if self.near is not None:
-            bottom += (self.near.R_FU @ V.ravel()).reshape(self.n, 6)
+            bottom += self.near.apply_FU(V.ravel()).reshape(self.n, 6)
         self.timings["far"] += t1 - t0
         self.timings["near"] += time.perf_counter() - t1
         return np.concatenate([top.ravel(), bottom.ravel()])

@@ -191,6 +191,26 @@ def _bsr_apply(indptr, indices, data, x, out):
                 out[ib * R + a] += acc
 
 
+@njit(cache=True, parallel=True)
+def _bsr6_apply_parallel(indptr, indices, data, x, out):
+    """out = A x for a BSR matrix of 6×6 blocks (R_FU), threaded over block
+    rows; each row sums into its own six slots.  The fixed block size and the
+    per-row sums are what make it pay: a version with run-time block sizes
+    that added into ``out`` took 13.4 ms at N = 16384 against 8.3 ms."""
+    nrow = indptr.shape[0] - 1
+    for ib in prange(nrow):
+        acc = np.zeros(6)
+        for q in range(indptr[ib], indptr[ib + 1]):
+            c = 6 * indices[q]
+            for a in range(6):
+                s = 0.0
+                for b in range(6):
+                    s += data[q, a, b] * x[c + b]
+                acc[a] += s
+        for a in range(6):
+            out[6 * ib + a] = acc[a]
+
+
 @njit(cache=True)
 def _find(indices, lo, hi, c):
     while hi - lo > 1:
@@ -361,6 +381,19 @@ class NearField:
             return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C), copy=False)
 
         return bsr(dFU, 6, 6), bsr(dFE, 6, 5), bsr(dSU, 5, 6), bsr(dSE, 5, 5)
+
+    def apply_FU(self, V) -> np.ndarray:
+        """R_FU V for V (6N,): on numba's threads from N = PARALLEL_THRESHOLD
+        (``bench/bench_nearfield.py --threads 2``, φ = 0.4: 16.6 → 8.0 ms at
+        N = 16384 against scipy's serial product, 1.46 → 0.86 ms at 4096,
+        0.40 → 0.31 ms at 1024), else scipy's."""
+        m = self.R_FU
+        if numba.get_num_threads() > 1 and self.n >= PARALLEL_THRESHOLD:
+            out = np.empty(6 * self.n)
+            x = np.ascontiguousarray(V, dtype=np.float64).reshape(-1)
+            _bsr6_apply_parallel(m.indptr, m.indices, m.data, x, out)
+            return out
+        return m @ np.asarray(V, dtype=np.float64).reshape(-1)
 
     def close_R_FU(self, r_cut: float = R_PRECOND) -> sp.bsr_matrix:
         """R_FU (6N × 6N) of the pairs closer than ``r_cut`` only (FSD preconditioner)."""
