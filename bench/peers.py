@@ -287,8 +287,14 @@ def bench_size(n, phi, tol, repeats, jsteps, jfsd, gap, threads=1):
     same_start = bool(np.allclose(box.wrap(x_run), box.wrap(x), rtol=0, atol=1e-12))
     tf, tj, tr = [], [], []
     for _ in range(repeats):
-        t, sol = fsd_step()
-        tf.append(t)
+        # the cold step is averaged over as many consecutive solves as JFSD's step
+        # is (its (t[1 + k] − t[1]) / k); one call right after a JFSD process
+        # varied by ±20 % between repeats
+        cold = []
+        for _ in range(jsteps):
+            t, sol = fsd_step()
+            cold.append(t)
+        tf.append(statistics.fmean(cold))
         t1 = jfsd.call(pos, L, 1, sfile, tol)
         tk = jfsd.call(pos, L, 1 + jsteps, PEER / "scratch.npy", tol)
         tj.append((tk - t1) / jsteps)
@@ -442,7 +448,8 @@ def write_report(rows, info, args):
         f"- Problem: passive spheres, simple shear γ̇ = 1, φ = {args.phi}, ε = {args.tol}, "
         f"T = 0, random_packing(N, φ, seed=1, min_gap={args.gap}); JFSD step = "
         f"(t[1+{args.jfsd_steps} steps] − t[1 step]) / {args.jfsd_steps}; fsd cold step = "
-        "operators + one solve from zero; fsd run step = the same difference of two "
+        f"operators + one solve from zero, the mean of {args.jfsd_steps} consecutive ones; "
+        "fsd run step = the same difference of two "
         "`fsd.run` calls (Euler, Δt = 1e-3, as JFSD's; each solve warm-started from the "
         "previous one). One warm-up each, medians over repeats.",
         "",
