@@ -17,7 +17,6 @@ import math
 import numpy as np
 from scipy.linalg import solve_triangular
 
-
 #: A second Gram–Schmidt pass is made when the first one left less than this
 #: fraction of the vector's norm (Daniel, Gragg, Kaufman & Stewart, Math. Comp.
 #: 30, 772, 1976: 1/√2); otherwise the vector is orthogonal to rounding already.

@@ -31,7 +31,8 @@ from . import resistance as _res
 
 #: Pairs closer than this feed the preconditioner's near-contact R_FU (physics.md §4).
 R_PRECOND = 2.1
-#: From this N the blocks are filled on numba's threads (when it has more than one).
+#: From this N the blocks are filled, and R_FU V is applied, on numba's threads
+#: (when it has more than one).
 PARALLEL_THRESHOLD = 1024
 
 
