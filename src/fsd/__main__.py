@@ -20,11 +20,46 @@ def _parser() -> argparse.ArgumentParser:
     bar.add_argument("--no-progress", dest="progress", action="store_false")
     c = sub.add_parser("check", help="validate a configuration and print it in full")
     c.add_argument("config")
+    _export_parser(sub)
     return ap
+
+
+# -- fsd export: a trajectory as a GSD file (fsd.runs.export) -------------------
+def _export_parser(sub) -> None:
+    e = sub.add_parser("export", help="write a trajectory as a GSD file (OVITO, freud, HOOMD)")
+    e.add_argument("trajectory", help="trajectory of a run (netCDF, .nc)")
+    e.add_argument("out", help="GSD file to write (.gsd)")
+    e.add_argument("--force", action="store_true", help="overwrite an existing output file")
+    e.add_argument(
+        "--single", action="store_true", help="single-precision positions and logs (default double)"
+    )
+    bar = e.add_mutually_exclusive_group()
+    bar.add_argument("--progress", dest="progress", action="store_true", default=None)
+    bar.add_argument("--no-progress", dest="progress", action="store_false")
+
+
+def _export(args) -> int:
+    from .runs.export import ExportError, export_gsd
+
+    try:
+        path = export_gsd(
+            args.trajectory,
+            args.out,
+            precision="single" if args.single else "double",
+            force=args.force,
+            progress=args.progress,
+        )
+    except (ExportError, FileExistsError) as err:
+        print(f"fsd: {err}", file=sys.stderr)
+        return 2
+    print(path)
+    return 0
 
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if args.command == "export":
+        return _export(args)
     from .runs.config import ConfigError, dump_config, load_config
     from .runs.driver import RunError, run
 

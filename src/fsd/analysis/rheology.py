@@ -29,6 +29,7 @@ __all__ = [
     "phi_iso",
     "squirmer_strain",
     "dissipation_series",
+    "particle_dissipation",
 ]
 
 
@@ -41,6 +42,21 @@ def squirmer_strain(p, B2: float) -> np.ndarray:
     """E_s = (3B2/5a)(pp − I/3) for orientations p (..., 3) (paper eq:Es)."""
     p = np.asarray(p, dtype=np.float64)
     return 0.6 * B2 * (p[..., :, None] * p[..., None, :] - np.eye(3) / 3.0)
+
+
+def particle_dissipation(orientation, stresslet, B2: float, shear_rate: float) -> np.ndarray:
+    """Instantaneous dissipation rate S_i : (E_s,i + E∞) of each particle (paper eq:edi-def, Φ_p).
+
+    ``orientation`` (N, 3) are the directors p, ``stresslet`` (N, 3, 3) the total
+    (hydrodynamic + interparticle) stresslets S^H_i + S^inter_i, E_s,i the squirming
+    strain (3B2/5)(pp − I/3) and E∞ = (γ̇/2)(e_x e_y + e_y e_x).  Summed over the
+    particles and divided by the volume, the E_s part is Φ_int and the E∞ part
+    is Φ_ext − ηγ̇².
+    """
+    e = squirmer_strain(orientation, B2)
+    e[..., 0, 1] += shear_rate / 2
+    e[..., 1, 0] += shear_rate / 2
+    return np.einsum("...ij,...ij->...", np.asarray(stresslet, dtype=np.float64), e)
 
 
 def stress_observables(ds, t0: float | None = None) -> dict[str, Estimate]:

@@ -8,25 +8,18 @@ import numpy as np
 
 from ...runs.trajectory import open_trajectory
 from ...tensors import from_pairs
-from ..rheology import squirmer_strain
+from ..rheology import particle_dissipation as dissipation_rate
 from . import _style as S
 
 
 def particle_dissipation(ds, frame=-1):
-    """Per-particle dissipation rate S_i : (E_s,i + E∞) of one frame (paper eq:edi-def, Φ_p).
-
-    S_i is the total (hydrodynamic + interparticle) stresslet, E_s,i the squirming strain
-    (3B2/5)(pp − I/3) and E∞ the imposed strain γ̇/2 (e_x e_y + e_y e_x).
-    """
+    """Per-particle dissipation rate S_i : (E_s,i + E∞) of one frame of a run
+    (:func:`fsd.analysis.rheology.particle_dissipation`)."""
     p = ds["orientation"].isel(frame=frame).values
     s = from_pairs(ds["stresslet_hydro"].isel(frame=frame).values) + from_pairs(
         ds["stresslet_inter"].isel(frame=frame).values
     )
-    e = squirmer_strain(p, float(ds.attrs["B2"]))
-    gd = float(ds.attrs["shear_rate"])
-    e[:, 0, 1] += gd / 2
-    e[:, 1, 0] += gd / 2
-    return np.einsum("pij,pij->p", s, e)
+    return dissipation_rate(p, s, float(ds.attrs["B2"]), float(ds.attrs["shear_rate"]))
 
 
 @S.journal
