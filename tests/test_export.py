@@ -152,7 +152,9 @@ def test_export_refuses_a_netcdf_that_is_not_a_trajectory(tmp_path):
     with netCDF4.Dataset(path, "w") as ds:
         ds.createDimension("frame", None)
         ds.createVariable("time", "f8", ("frame",))[:] = [0.0]
-    with pytest.raises(ExportError, match="not an fsd trajectory: missing 'step'.*'attribute box_L'"):
+    with pytest.raises(
+        ExportError, match="not an fsd trajectory: missing 'step'.*'attribute box_L'"
+    ):
         export_gsd(path, tmp_path / "o.gsd")
     assert not (tmp_path / "o.gsd").exists() and not (tmp_path / "o.gsd.tmp").exists()
 

@@ -337,3 +337,107 @@ def test_wave_multipliers_match_the_closed_forms(grid, tilt):
     np.testing.assert_allclose(q, q_ref, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(bs, H * s_ref, rtol=1e-12, atol=1e-18)
     np.testing.assert_allclose(bq, H * q_ref, rtol=1e-12, atol=1e-18)
+
+
+# -- the sign convention of fsd.mobility, against RPY couplings written here -------
+# Units a = 1, η = 1/(6π), so 1/(8πη) = 3/4; x points from the source sphere to
+# the receiving one, r = |x|.  Source fields (exact outside the source sphere):
+# a sphere exerting the force F on the fluid radiates (1 + ∇²/6) J·F, with
+# J = (3/4)(I/r + xx/r³) (Stokes); a rigid sphere held in a strain E∞ has the
+# stresslet S^H = (20/3)πηa³E∞ = (10/9)E∞ and the disturbance
+# u = −(5/2)x(x·E∞·x)/r⁵ − E∞·x/r⁵ + (5/2)x(x·E∞·x)/r⁷ (Batchelor & Green,
+# J. Fluid Mech. 56, 375, 1972; Kim & Karrila, Microhydrodynamics, §2.3), i.e.
+# v + ∇²v/10 with v = −(9/4)x(x·S·x)/r⁵ in terms of S = S^H.  The receiving
+# sphere reads U = (1 + ∇²/6)u, Ω = ½∇×u and the Faxén strain
+# (1 + ∇²/10) sym∇u (Kim & Karrila §3.2; their RPY combination is that of
+# Wajnryb, Mizerski, Zuk & Szymczak, J. Fluid Mech. 731, R3, 2013).  Since
+# ∇⁴J = 0, each coupling is a finite closed form, worked out by hand below.
+
+
+def _u_from_force(x, F):
+    """(1 + ∇²/3) J·F: the RPY translation coupling."""
+    r = np.linalg.norm(x)
+    n = x / r
+    return 0.75 * ((1 / r + 2 / (3 * r**3)) * F + (1 / r - 2 / r**3) * n * (n @ F))
+
+
+def _omega_from_force(x, F):
+    """½ ∇×(J·F) (the Laplacian part is a gradient, curl-free)."""
+    return 0.75 * np.cross(F, x) / np.linalg.norm(x) ** 3
+
+
+def _faxen_strain_from_force(x, F):
+    """(1 + (4/15)∇²) sym∇(J·F)."""
+    r, xF, xx, eye = np.linalg.norm(x), x @ F, np.outer(x, x), np.eye(3)
+    e = 0.75 * eye * xF / r**3 - 2.25 * xx * xF / r**5
+    lap = (-3 * (np.outer(x, F) + np.outer(F, x)) - 3 * eye * xF + 15 * xx * xF / r**2) / r**5
+    return e + 0.4 * lap  # (4/15)(3/2) = 2/5
+
+
+def _u_from_stresslet(x, S):
+    """(1 + (4/15)∇²) v, v = −(9/4) x (x·S·x)/r⁵."""
+    r, Sx = np.linalg.norm(x), S @ x
+    xSx = x @ Sx
+    return -2.25 * x * xSx / r**5 + 0.4 * (-6 * Sx + 15 * x * xSx / r**2) / r**5
+
+
+def _omega_from_stresslet(x, S):
+    """½ ∇×v (∇×∇²v = 0)."""
+    return 2.25 * np.cross(x, S @ x) / np.linalg.norm(x) ** 5
+
+
+def _faxen_strain_from_stresslet(x, S):
+    """(1 + ∇²/5) sym∇v."""
+    r, Sx = np.linalg.norm(x), S @ x
+    xSx, P, xx, eye = x @ Sx, np.outer(x, Sx) + np.outer(Sx, x), np.outer(x, x), np.eye(3)
+    dv = -2.25 * (eye * xSx / r**5 + P / r**5 - 5 * xx * xSx / r**7)
+    dw = -9 * S / r**5 + 45 * P / r**7 + 22.5 * eye * xSx / r**7 - 157.5 * xx * xSx / r**9
+    return dv + 0.2 * dw
+
+
+def test_mobility_sign_convention():
+    """fsd.mobility: F on sphere 1 (exerted on the fluid) and S on sphere 2 with the
+    sign of S^H give U, Ω and E = −(Faxén strain) of the RPY couplings above.
+
+    The periodic images are removed without the code: the translational blocks
+    carry Hasimoto's −2.8373/L, and every other image term is O(1/L³) at
+    fixed separation, which Richardson extrapolation from L = 40 and 50
+    removes (left over: O(s²/L⁵), about 2e-5 of each coupling).  A flipped S or
+    E, or a wrong Faxén factor, is off by far more than the 1e-4 allowed.
+    """
+    rng = np.random.default_rng(20)
+    d = rng.normal(size=3)
+    d /= np.linalg.norm(d)
+    s = 2.6
+    F = rng.normal(size=3)
+    S = tensors.unpack(rng.normal(size=5))
+    x21 = s * d  # from sphere 1 to sphere 2
+    want = {
+        "U1": F + _u_from_stresslet(-x21, S),
+        "W1": _omega_from_stresslet(-x21, S),
+        "E1": -_faxen_strain_from_stresslet(-x21, S),
+        "U2": _u_from_force(x21, F),
+        "W2": _omega_from_force(x21, F),
+        "E2": 0.9 * S - _faxen_strain_from_force(x21, F),
+    }
+    got = {}
+    for L in (40.0, 50.0):
+        x = np.array([np.zeros(3), x21]) + L / 2
+        Fs, Ls, Ss = np.zeros((2, 3)), np.zeros((2, 3)), np.zeros((2, 3, 3))
+        Fs[0], Ss[1] = F, S
+        U, W, E = ff.mobility(x, Box((L, L, L)), Fs, Ls, Ss, tol=1e-6)
+        U = U + HASIMOTO / L * Fs[0]  # the uniform image term, on the self and cross blocks
+        got[L] = {"U1": U[0], "W1": W[0], "E1": E[0], "U2": U[1], "W2": W[1], "E2": E[1]}
+    w1, w2 = 40.0**3, 50.0**3
+    for key, ref in want.items():
+        extrapolated = (w2 * got[50.0][key] - w1 * got[40.0][key]) / (w2 - w1)
+        coupling = ref - {"U1": F, "E2": 0.9 * S}.get(key, 0.0)  # the pair part alone
+        err = np.abs(extrapolated - ref).max() / np.abs(coupling).max()
+        assert err < 1e-4, (key, err)
+    # the physical reading: a force along d pushes sphere 2 along d, and sphere 2,
+    # given the S^H of a rigid sphere in a strain E∞, moves sphere 1 as that
+    # sphere's disturbance flow does (−(5/2) x (x·E∞·x)/r⁵ at leading order)
+    assert d @ want["U2"] * (d @ F) > 0
+    Einf = 0.9 * S
+    lead = -2.5 * (-x21) * ((-x21) @ Einf @ (-x21)) / s**5
+    assert np.dot(want["U1"] - F, lead) > 0

@@ -1,7 +1,8 @@
 """The fast-Stokesian-dynamics saddle-point solve (physics.md §4).
 
-Unknowns: the far-field multipoles λ = (F, L, S) that the particles exert on
-the fluid (11N, packed per particle as in ``FarFieldMobility``) and the
+Unknowns: the far-field multipoles λ = (F, L, S) (11N, packed per particle as
+in ``FarFieldMobility``, whose conventions they follow: F, L exerted on the
+fluid, S with the sign of S^H) and the
 particle velocities relative to the imposed and swimming motion,
 V = (U − U∞ − U_s, Ω − Ω∞ − Ω_s) (6N).  With Ẽ = E∞ + E_s (the strain each
 particle resists, packed) and the lubrication operator in the §6 convention

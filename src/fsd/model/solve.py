@@ -88,14 +88,34 @@ def solve(
 ) -> Solution:
     """Velocities and stresslets of force- and torque-free squirmers.
 
-    ``forces``/``torques`` (N,3) are the external (interparticle) force and
-    torque on each particle.  ``pair_stress`` (N,3,3) is each particle's
-    interparticle stresslet -1/2 Σ_j r_ij F_ij; it gives the interparticle
-    part of the bulk stress (the -n<xF> term in pair form, which is the form
-    that is well defined in a periodic box).  ``tol`` is the relative
-    tolerance of both the Ewald sum and GMRES; ``guess`` a previous Solution
-    of the same particles, or its ``raw`` vector (warm start); ``lubrication`` options of
-    ``NearField`` (r_lub, h_min).
+    Units a = 1, η = 1/(6π) (6πηa = 1); ``physics.md`` §3–4, §7.  Arguments:
+
+    - ``positions`` (N, 3) and ``box`` (a :class:`fsd.Box`, with its
+      Lees–Edwards tilt); ``shear_rate`` γ̇ of the imposed flow
+      U∞ = γ̇ y e_x, Ω∞ = −(γ̇/2) e_z, E∞ = (γ̇/2)(e_x e_y + e_y e_x);
+    - ``forces``/``torques`` (N, 3): the external (interparticle) force and
+      torque on each particle; hydrodynamics balances them, F^H = −forces, so
+      they are also what the particle exerts on the fluid (the F, L of
+      :func:`fsd.mobility`);
+    - ``orientations`` (N, 3) unit directors p and the squirming modes
+      ``B1``, ``B2``, ``C1``: U_s = (2/3)B1 p, Ω_s = C1 p,
+      E_s = (3B2/5)(pp − I/3); B2 > 0 are pullers;
+    - ``pair_stress`` (N, 3, 3): each particle's interparticle stresslet
+      −1/2 Σ_j r_ij F_ij (r_ij = x_i − x_j, F_ij the force on i from j); it
+      gives the interparticle part of the bulk stress (the −n⟨xF⟩ term in pair
+      form, which is the form that is well defined in a periodic box);
+    - ``tol``: relative tolerance of both the Ewald sum and GMRES; ``guess`` a
+      previous Solution of the same particles, or its ``raw`` vector (warm
+      start); ``lubrication`` options of ``NearField`` (r_lub, h_min).
+
+    Returns a :class:`Solution`: ``U`` (N, 3) the velocity relative to the
+    imposed flow at the centre, U − U∞(x) (swimming included, so U = U_s + F
+    for an isolated sphere); ``Omega`` (N, 3) the angular velocity relative
+    to Ω∞; ``S`` (N, 3, 3) the hydrodynamic stresslet S^H (Batchelor's sign:
+    (20/3)πηa³(E∞ + E_s) = (10/9)(E∞ + E_s) for an isolated squirmer, positive
+    along p for an isolated puller; the dipole it exerts on the fluid is −S^H);
+    ``stress`` the bulk particle stress, ``hydro`` = Σ_i S^H_i / V and
+    ``inter`` = Σ_i pair_stress_i / V; ``E_s`` (N, 3, 3) the squirming strains.
     """
     check_model(model)
     x = np.asarray(positions, dtype=np.float64)

@@ -4,8 +4,12 @@ Fiore, Balboa Usabiaga, Donev & Swan, J. Chem. Phys. 146, 124116 (2017) (PSE);
 Fiore & Swan, J. Fluid Mech. 878, 544 (2019) (FTS level); Hasimoto,
 J. Fluid Mech. 5, 317 (1959) (the split).  Formulas and parameter rules:
 ``physics.md`` §5.  Conventions: 11 packed components per particle
-[F, L, S(5)] → [U, Ω, E(5)], ``fsd.tensors`` packing; F, L, S are exerted by
-the particle on the fluid, E is minus the Faxén-averaged disturbance strain.
+[F, L, S(5)] → [U, Ω, E(5)], ``fsd.tensors`` packing.  F and L are the force
+and torque each particle exerts on the fluid; S has the sign of the particle
+stresslet S^H, +(20/3)πηa³E∞ for a rigid sphere in a strain E∞ (the force
+dipole exerted on the fluid is −S); E is minus the Faxén-averaged disturbance
+rate of strain.  Stated in full at :meth:`FarFieldMobility.apply`; pinned by
+``tests/test_farfield.py::test_mobility_sign_convention``.
 """
 
 from __future__ import annotations
@@ -334,7 +338,32 @@ class FarFieldMobility:
         return self._apply_packed(y).ravel()
 
     def apply(self, F, L, S):
-        """(U, Ω, E) for forces F, torques L (N, 3) and stresslets S (N, 3, 3)."""
+        """(U, Ω, E) = M∞ · (F, L, S), the far-field FTS mobility of these particles.
+
+        Units a = 1, η = 1/(6π) (6πηa = 1).  Arguments, one row per particle:
+
+        - ``F`` (N, 3): the force the particle exerts on the fluid, −F^H (for a
+          force-free particle, the external force on it);
+        - ``L`` (N, 3): the torque the particle exerts on the fluid, −L^H;
+        - ``S`` (N, 3, 3), symmetric traceless: a stresslet with the sign of the
+          particle stresslet S^H of the bulk stress (Batchelor), +(20/3)πηa³E∞ =
+          (10/9)E∞ for a rigid force-free sphere in a strain E∞.  This is *not*
+          "the dipole exerted on the fluid": that is −S (unlike F and L).
+
+        Returns, with u the disturbance flow of all multipoles and their images
+        (Faxén laws; each particle's own multipoles included):
+
+        - ``U`` (N, 3): the velocity (1 + a²∇²/6) u at the centre, U = F alone;
+        - ``Ω`` (N, 3): the angular velocity ½ ∇×u, Ω = (3/4) L alone;
+        - ``E`` (N, 3, 3): *minus* the Faxén-averaged disturbance rate of strain,
+          −(1 + a²∇²/10) sym ∇u, E = (9/10) S alone.  A rigid sphere in a strain
+          E∞ needs E∞ + (Faxén strain) = 0, i.e. E = E∞, which S = (10/9) E∞ gives.
+
+        Reading S and E both with the opposite sign is the same physics; this
+        pairing keeps M∞ symmetric positive definite.  The convention is pinned
+        against the unbounded RPY couplings in
+        ``tests/test_farfield.py::test_mobility_sign_convention``.
+        """
         y = np.empty((self.n, 11))
         y[:, :3] = F
         y[:, 3:6] = L
@@ -393,12 +422,20 @@ class FarFieldMobility:
 
 
 def mobility(positions, box, F, L, S, *, tol=1e-3, xi=None, threads=1):
-    """Far-field FTS mobility: (U, Ω, E) = M∞ (F, L, S) by PSE.
+    """Far-field FTS mobility: (U, Ω, E) = M∞ (F, L, S) by PSE in the periodic ``box``.
 
-    positions (N, 3), forces F and torques L (N, 3) exerted on the fluid,
-    stresslets S (N, 3, 3) symmetric traceless.  Returns U (N, 3), Ω (N, 3) and
-    E (N, 3, 3) = minus the Faxén-averaged disturbance rate of strain
-    (units a = 1, 6πηa = 1; ``physics.md`` §5).
+    Units a = 1, η = 1/(6π) (6πηa = 1); ``physics.md`` §5.  ``positions`` (N, 3);
+    ``F`` and ``L`` (N, 3) are the force and torque each particle exerts on the
+    fluid (−F^H, −L^H); ``S`` (N, 3, 3), symmetric traceless, has the sign of
+    the particle stresslet S^H, +(20/3)πηa³E∞ for a rigid sphere in a strain
+    E∞ (the dipole exerted on the fluid is −S).  Returns U (N, 3), the
+    Faxén-averaged velocity; Ω (N, 3), half the vorticity; and E (N, 3, 3),
+    *minus* the Faxén-averaged disturbance rate of strain.  Each particle's
+    own multipoles count: alone, U = F, Ω = (3/4) L, E = (9/10) S, so a rigid
+    sphere in a strain E∞ with S = (10/9) E∞ has E = E∞.  Details at
+    :meth:`FarFieldMobility.apply`; ``tol`` is the relative Ewald tolerance,
+    ``xi`` the splitting parameter (None: chosen for speed), ``threads`` the
+    numba and FFTW threads.
     """
     op = FarFieldMobility(positions, box, tol=tol, xi=xi, threads=threads)
     return op.apply(F, L, S)

@@ -53,8 +53,9 @@ _INT_VARS = {"step", "sample_step", "gmres_iterations", "retries"}
 UNITS = "radius a = 1, viscosity eta = 1/(6 pi) so that 6 pi eta a = 1"
 CONVENTIONS = (
     "U_inf = shear_rate * y e_x; the image one box up in y is shifted by tilt*Ly in x; "
-    "E_s = (3 B2/5)(pp - I/3), B2 > 0 pullers; stresslets are those the particles "
-    "exert on the fluid; Sigma_p = n<S^H> - n<xF>; pair order xx, xy, xz, yy, yz, zz"
+    "E_s = (3 B2/5)(pp - I/3), B2 > 0 pullers; stresslets are the particle stresslets "
+    "S^H (+(20/3) pi eta a^3 E_inf for a rigid sphere in a strain E_inf; the dipole "
+    "exerted on the fluid is -S^H); Sigma_p = n<S^H> - n<xF>; pair order xx, xy, xz, yy, yz, zz"
 )
 
 
