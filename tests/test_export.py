@@ -169,17 +169,19 @@ def test_export_streams_frame_by_frame(tmp_path):
         for _ in range(n_frames // 20):
             k = 20
             p = rng.normal(size=(k, n, 3))
-            yield {
-                "time": np.arange(k, dtype=float), "step": np.arange(k), "strain": np.zeros(k),
-                "tilt": rng.uniform(-0.5, 0.5, k), "position": rng.uniform(0, L, (k, n, 3)),
-                "unwrapped_position": rng.uniform(0, L, (k, n, 3)),
-                "orientation": p / np.linalg.norm(p, axis=2, keepdims=True),
-                "stresslet_hydro": rng.normal(size=(k, n, 6)),
-                "stresslet_inter": rng.normal(size=(k, n, 6)),
-                "sample_time": np.zeros(0), **{v: np.zeros((0, 6)) for v in ("stress_hydro",
-                "stress_inter")}, **{v: np.zeros(0) for v in SERIES_VARS if v not in (
-                "sample_time", "stress_hydro", "stress_inter")},
-            }  # fmt: skip
+            chunk = {v: np.zeros((0, 6) if "stress" in v else 0) for v in SERIES_VARS}
+            chunk.update(
+                time=np.arange(k, dtype=float),
+                step=np.arange(k),
+                strain=np.zeros(k),
+                tilt=rng.uniform(-0.5, 0.5, k),
+                position=rng.uniform(0, L, (k, n, 3)),
+                unwrapped_position=rng.uniform(0, L, (k, n, 3)),
+                orientation=p / np.linalg.norm(p, axis=2, keepdims=True),
+                stresslet_hydro=rng.normal(size=(k, n, 6)),
+                stresslet_inter=rng.normal(size=(k, n, 6)),
+            )
+            yield chunk
 
     attrs = {"box_L": [L, L, L], "B2": 0.1, "shear_rate": 1.0, "N": n}
     nc = write_trajectory(tmp_path / "long.nc", n, attrs, chunks())
