@@ -34,7 +34,13 @@ def test_oversized_fixed_step_overlaps_and_says_so(tmp_path):
     with pytest.raises(RunError, match="overlap") as exc:
         run({**DENSE, "dt": 0.05, "output": {"frame_every": 1}}, tmp_path / "e.nc")
     assert len(exc.value.particles) == 2
-    assert (tmp_path / "e.nc.parts" / "checkpoint.npz").exists()
+    # the trajectory up to the failure is written and says why it ends
+    assert exc.value.trajectory == tmp_path / "e.nc"
+    with open_trajectory(tmp_path / "e.nc") as ds:
+        assert ds.attrs["status"] == "failed"
+        assert ds.attrs["status_reason"].startswith(f"overlap at t = {exc.value.time:.6g}")
+        assert ds.sizes["frame"] == exc.value.step  # every state before the overlapping one
+    assert not (tmp_path / "e.nc.parts").exists()
 
 
 def test_adaptive_recovers_from_an_oversized_step_without_overlap(tmp_path, caplog):
@@ -72,11 +78,23 @@ class FailOnce:
 
 @pytest.mark.parametrize("integrator", ["euler", "heun"])
 def test_fixed_step_integrators_report_a_solver_failure(tmp_path, monkeypatch, integrator):
-    monkeypatch.setattr(driver, "solve", FailOnce(6))
+    cfg = {**DENSE, "integrator": integrator}
+    ref = arrays(run(cfg, tmp_path / "ref.nc"))
+    monkeypatch.setattr(driver, "solve", FailOnce(50))
     with pytest.raises(RunError, match="hydrodynamic solve failed.*injected") as exc:
-        run({**DENSE, "integrator": integrator}, tmp_path / "f.nc")
-    assert exc.value.checkpoint is not None and exc.value.checkpoint.exists()
-    assert not (tmp_path / "f.nc").exists()
+        run(cfg, tmp_path / "f.nc")
+    assert exc.value.trajectory == tmp_path / "f.nc"
+    got = arrays(tmp_path / "f.nc")
+    with open_trajectory(tmp_path / "f.nc") as ds:
+        assert ds.attrs["status"] == "failed"
+        reason = ds.attrs["status_reason"]
+    assert reason.startswith(f"GMRES did not converge at t = {exc.value.time:.6g}")
+    # everything recorded before the failure, bitwise as in the run without it
+    n = len(got["sample_step"])
+    assert 1 < n < len(ref["sample_step"])
+    assert got["sample_step"][-1] <= exc.value.step
+    for k in SERIES_VARS:
+        assert np.array_equal(got[k], ref[k][:n]), k
 
 
 def test_adaptive_retries_a_solver_failure(tmp_path, monkeypatch, caplog):

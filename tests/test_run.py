@@ -67,6 +67,7 @@ def test_trajectory_round_trips_through_xarray(tmp_path):
     ):
         assert key in attrs
     assert attrs["phi"] == 0.2 and attrs["model"] == "none" and attrs["N"] == 24
+    assert attrs["status"] == "complete" and attrs["status_reason"] == ""
     assert np.allclose(attrs["box_L"], box.L)
     # the tilt advances at the shear rate, wrapped to [-1/2, 1/2)
     assert np.all((data["tilt"] >= -0.5) & (data["tilt"] < 0.5))
@@ -163,8 +164,15 @@ def test_overlap_stops_with_step_particles_and_checkpoint(tmp_path):
     err = exc.value
     assert "overlap" in str(err) and f"step {err.step}" in str(err)
     assert len(err.particles) == 2 and "particles" in str(err)
-    assert (tmp_path / "o.nc.parts" / "checkpoint.npz").exists()
-    assert not (tmp_path / "o.nc").exists()
+    # the trajectory up to the overlap is written, marked as failed
+    assert err.trajectory == tmp_path / "o.nc" and str(err.trajectory) in str(err)
+    data, attrs = arrays(tmp_path / "o.nc")
+    assert attrs["status"] == "failed" and attrs["status_reason"].startswith("overlap at t = ")
+    assert data["sample_step"][-1] <= err.step
+    assert not (tmp_path / "o.nc.parts").exists()
+    # resuming a failed run repeats the failure, it does not report success
+    with pytest.raises(RunError, match="an earlier run failed: overlap at t ="):
+        run(cfg, tmp_path / "o.nc", resume=True)
 
 
 def test_nan_stops_with_a_clear_message(tmp_path, monkeypatch):

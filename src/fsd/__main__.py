@@ -1,4 +1,13 @@
-"""Command line: ``python -m fsd run CONFIG.yaml [--out PATH] [--resume]``."""
+"""Command line: ``python -m fsd run CONFIG.yaml [--out PATH] [--resume] [--max-wall 2h]``.
+
+Exit status of ``run``: 0 complete; 2 bad input (configuration, existing
+output); 3 a physical failure (overlap, GMRES, NaN, adaptive step at its
+floor), the trajectory up to it written with ``status = "failed"``; 4 a
+checkpoint, segment or output that cannot be read or written (the message
+names it and says what to do); 75 stopped on SIGTERM, SIGINT or ``--max-wall``
+after a checkpoint (continue with ``--resume``); 130 stopped at once by a
+second SIGINT/SIGTERM (the last periodic checkpoint is kept).
+"""
 
 from __future__ import annotations
 
@@ -15,6 +24,12 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--resume", action="store_true", help="continue an interrupted run")
     r.add_argument("--force", action="store_true", help="discard earlier output of this run")
     r.add_argument("--threads", type=int, default=None, help="numba/FFT threads")
+    r.add_argument(
+        "--max-wall",
+        metavar="DURATION",
+        help="wall-clock budget (3600, 90m, 2h, 1h30m): stop with a checkpoint before it "
+        "runs out (exit status 75; continue with --resume)",
+    )
     bar = r.add_mutually_exclusive_group()
     bar.add_argument("--progress", dest="progress", action="store_true", default=None)
     bar.add_argument("--no-progress", dest="progress", action="store_false")
@@ -26,7 +41,7 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     from .runs.config import ConfigError, dump_config, load_config
-    from .runs.driver import RunError, run
+    from .runs.driver import EXIT_STOPPED, CheckpointError, RunError, RunStopped, run
 
     try:
         if args.command == "check":
@@ -39,6 +54,7 @@ def main(argv=None) -> int:
             force=args.force,
             threads=args.threads,
             progress=args.progress,
+            max_wall=args.max_wall,
         )
     except ConfigError as err:
         print(f"fsd: {err}", file=sys.stderr)
@@ -49,6 +65,18 @@ def main(argv=None) -> int:
     except RunError as err:
         print(f"fsd: {err}", file=sys.stderr)
         return 3
+    except CheckpointError as err:
+        print(f"fsd: {err}", file=sys.stderr)
+        return 4
+    except RunStopped as err:
+        print(f"fsd: {err}", file=sys.stderr)
+        return EXIT_STOPPED
+    except KeyboardInterrupt:
+        print(
+            "fsd: interrupted; the last checkpoint is kept (continue with --resume)",
+            file=sys.stderr,
+        )
+        return 130
     print(path)
     return 0
 

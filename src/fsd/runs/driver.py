@@ -76,9 +76,14 @@ import json
 import logging
 import math
 import os
+import re
 import shutil
+import signal
 import subprocess
 import sys
+import threading
+import time
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -110,22 +115,71 @@ log = logging.getLogger(__name__)
 
 
 class RunError(RuntimeError):
-    """A run stopped by a NaN, an overlap or a failed solve."""
+    """A run stopped by a NaN, an overlap or a failed solve (a physical failure).
 
-    def __init__(self, step: int, time: float, cause: str, particles=(), checkpoint=None):
+    ``kind`` is the short name of the failure ("overlap", "GMRES did not
+    converge", ...), ``reason`` the one-line text that goes into the
+    trajectory's ``status_reason``.  When the run wrote its trajectory up to
+    the failure, ``trajectory`` is its path.
+    """
+
+    def __init__(
+        self,
+        step: int,
+        time: float,
+        cause: str,
+        particles=(),
+        checkpoint=None,
+        *,
+        kind: str = "run failed",
+        trajectory=None,
+    ):
         self.step = step
         self.time = time
         self.cause = cause
+        self.kind = kind
         self.particles = tuple(int(p) for p in particles)
         self.checkpoint = checkpoint
+        self.trajectory = trajectory
         where = f"run stopped at step {step} (t = {time:.6g}): {cause}"
         if self.particles:
             shown = ", ".join(map(str, self.particles[:10]))
             more = f" and {len(self.particles) - 10} more" if len(self.particles) > 10 else ""
             where += f"; particles {shown}{more}"
-        if checkpoint is not None:
+        if trajectory is not None:
+            where += f". The trajectory up to the failure is in {trajectory} (status 'failed')"
+        elif checkpoint is not None:
             where += f". The last checkpoint is kept in {checkpoint}"
         super().__init__(where)
+
+    @property
+    def reason(self) -> str:
+        return f"{self.kind} at t = {self.time:.6g} (step {self.step}): {self.cause}"
+
+
+class RunStopped(Exception):
+    """A run stopped on request (SIGTERM, SIGINT, ``max_wall``) after a checkpoint.
+
+    ``--resume`` continues it; the command line exits with :data:`EXIT_STOPPED`.
+    """
+
+    def __init__(self, why: str, step: int, time: float, parts: Path):
+        self.why = why
+        self.step = step
+        self.time = time
+        self.parts = parts
+        super().__init__(
+            f"run stopped ({why}) at step {step} (t = {time:.6g}) after a checkpoint in "
+            f"{parts}; continue it with --resume"
+        )
+
+
+class CheckpointError(OSError):
+    """The state of an interrupted run cannot be read or written (the message says what to do)."""
+
+
+#: exit status of ``fsd run`` after a requested stop (sysexits EX_TEMPFAIL: try again)
+EXIT_STOPPED = 75
 
 
 @dataclass
@@ -147,9 +201,12 @@ class State:
 class _Rejected(Exception):
     """An adaptive attempt that must be redone with a smaller step."""
 
-    def __init__(self, cause: str, factor: float = 0.5, routine: bool = False):
+    def __init__(
+        self, cause: str, factor: float = 0.5, routine: bool = False, kind: str = "step rejected"
+    ):
         super().__init__(cause)
         self.cause = cause
+        self.kind = kind
         self.factor = factor
         self.routine = routine
 
@@ -168,13 +225,95 @@ def git_revision() -> str:
         return "unknown"
 
 
-def _atomic_savez(path: Path, **arrays) -> None:
+def _atomic_savez(path: Path, keep_previous: Path | None = None, **arrays) -> None:
+    """Write ``path`` under a temporary name, then rename it (the old file, if
+    ``keep_previous`` is given, becomes that file first)."""
     tmp = path.with_name("." + path.name + ".tmp")  # never matches segment_*.npz
-    with open(tmp, "wb") as f:
-        np.savez(f, **arrays)
-        f.flush()
-        os.fsync(f.fileno())
+    try:
+        with open(tmp, "wb") as f:
+            np.savez(f, **arrays)
+            f.flush()
+            os.fsync(f.fileno())
+    except BaseException:
+        tmp.unlink(missing_ok=True)  # a disk-full or file-size error leaves no debris
+        raise
+    if keep_previous is not None and path.exists():
+        os.replace(path, keep_previous)
     os.replace(tmp, path)
+
+
+def parse_duration(text) -> float:
+    """Seconds from a duration: ``3600`` or ``3600s`` (seconds), ``90m``, ``2h``, ``1h30m``, ``1d``."""
+    if isinstance(text, (int, float)):
+        seconds = float(text)
+    else:
+        m = re.fullmatch(
+            r"\s*(?:(\d+(?:\.\d*)?)d)?\s*(?:(\d+(?:\.\d*)?)h)?\s*(?:(\d+(?:\.\d*)?)m)?"
+            r"\s*(?:(\d+(?:\.\d*)?)s?)?\s*",
+            str(text),
+        )
+        if not m or not any(m.groups()):
+            raise ConfigError(
+                f"max_wall: cannot read the duration {text!r} (e.g. 3600, 90m, 2h, 1h30m)"
+            )
+        d, h, mi, sec = (float(g) if g else 0.0 for g in m.groups())
+        seconds = ((d * 24 + h) * 60 + mi) * 60 + sec
+    if not seconds > 0 or not math.isfinite(seconds):
+        raise ConfigError(f"max_wall: the duration must be positive, got {text!r}")
+    return seconds
+
+
+class _Stop:
+    """Requests to stop at the end of a step: SIGTERM or SIGINT, or the wall-clock budget.
+
+    While a run is in this context the two signals only set a flag (a second
+    one raises KeyboardInterrupt at once; the last checkpoint stays), and
+    SIGXFSZ is ignored so that a file-size limit is an OSError, not a kill.
+    The budget ``max_wall`` (seconds, counted from the start of ``run``) is
+    exhausted when less than twice the longest step plus twice the longest
+    checkpoint write so far is left.
+    """
+
+    def __init__(self, max_wall: float | None):
+        self.start = time.monotonic()
+        self.max_wall = max_wall
+        self.signum = None
+        self.longest_step = 0.0
+        self.longest_write = 0.0
+        self._old = {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGTERM, signal.SIGINT):
+                self._old[sig] = signal.signal(sig, self._handler)
+            if hasattr(signal, "SIGXFSZ"):
+                self._old[signal.SIGXFSZ] = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, signal.SIG_DFL if old is None else old)
+        self._old = {}
+
+    def _handler(self, signum, frame):
+        if self.signum is not None:
+            raise KeyboardInterrupt  # asked twice: stop now
+        self.signum = signum
+        log.warning(
+            "%s received: the run stops after this step, with a checkpoint "
+            "(send it again to stop at once)",
+            signal.Signals(signum).name,
+        )
+
+    def why(self) -> str | None:
+        """Why the run should stop now, or None."""
+        if self.signum is not None:
+            return signal.Signals(self.signum).name
+        if self.max_wall is not None:
+            left = self.max_wall - (time.monotonic() - self.start)
+            if left < 2.0 * (self.longest_step + self.longest_write):
+                return f"wall-clock budget max_wall = {self.max_wall:g} s nearly used"
+        return None
 
 
 class Simulation:
@@ -235,6 +374,7 @@ class Simulation:
                 f"overlap{where}: surface gap {pf.min_gap:.4g} is below -max_overlap = "
                 f"{-cfg.max_overlap:g}",
                 pf.closest,
+                kind="overlap",
             )
         s = cfg.squirmer
         self.solves += 1
@@ -260,6 +400,7 @@ class Simulation:
                 t,
                 f"hydrodynamic solve failed{where} after {err.iterations} iterations "
                 f"(residual {err.residual:.3g}): {err}",
+                kind="GMRES did not converge",
             ) from err
         self.guess = sol.raw
         Uinf, Oinf, _ = imposed_flow(state.x, cfg.shear_rate)
@@ -268,7 +409,11 @@ class Simulation:
         bad = ~(np.isfinite(U).all(axis=1) & np.isfinite(Omega).all(axis=1))
         if bad.any():
             raise RunError(
-                state.step, t, f"non-finite velocity (NaN or inf){where}", np.nonzero(bad)[0]
+                state.step,
+                t,
+                f"non-finite velocity (NaN or inf){where}",
+                np.nonzero(bad)[0],
+                kind="non-finite velocity",
             )
         total = sol.stress.total
         gd = cfg.shear_rate
@@ -324,7 +469,9 @@ class Simulation:
     def _check_positions(self, x, step, t):
         bad = ~np.isfinite(x).all(axis=1)
         if bad.any():
-            raise RunError(step, t, "non-finite position", np.nonzero(bad)[0])
+            raise RunError(
+                step, t, "non-finite position", np.nonzero(bad)[0], kind="non-finite position"
+            )
 
     def _heun(self, state: State, ev, noise, dt: float, step: int, t_new: float):
         """Predictor–corrector from ``state``; returns x, xu, p, box, error estimate."""
@@ -399,7 +546,7 @@ class Simulation:
                     g_end = self.guess
                     ev_new = self.evaluate(new, " at the end of the step")
                 except RunError as e:
-                    raise _Rejected(e.cause) from None
+                    raise _Rejected(e.cause, kind=e.kind) from None
             except _Rejected as rej:
                 self.guess = g0  # a rejected attempt leaves no trace in the warm start
                 retries += 1
@@ -420,6 +567,7 @@ class Simulation:
                         state.time,
                         f"adaptive step failed {retries} times down to dt = {h_try:.3g} "
                         f"(dt_min = {a.dt_min:g}); last cause: {rej.cause}",
+                        kind=rej.kind if not rej.routine else "adaptive step failed",
                     ) from None
                 h = max(a.dt_min, h_try * min(0.5, rej.factor))
                 continue
@@ -462,15 +610,30 @@ def default_output(config_path) -> Path:
 
 
 def run(
-    config, out=None, *, resume: bool = False, force: bool = False, threads=None, progress=None
+    config,
+    out=None,
+    *,
+    resume: bool = False,
+    force: bool = False,
+    threads=None,
+    progress=None,
+    max_wall=None,
 ):
     """Run one simulation; return the path of the complete trajectory.
 
     ``config`` is a RunConfig, a mapping or a YAML path.  Every check that can
     fail (configuration, model level, output location) runs before any file
     is written.  With ``resume=True`` an interrupted run continues from its
-    last checkpoint; ``force=True`` discards earlier output.
+    last readable checkpoint; ``force=True`` discards earlier output.
+
+    ``max_wall`` (seconds, or a duration such as ``"90m"``) is a wall-clock
+    budget: the run stops with a checkpoint before it is used up.  That, and
+    SIGTERM or SIGINT, raise :class:`RunStopped` after the checkpoint.  A
+    physical failure (overlap, GMRES, NaN, the adaptive step at its floor)
+    writes the trajectory up to the failure with ``status = "failed"`` and
+    then raises :class:`RunError` (its ``trajectory`` is the file).
     """
+    stop = _Stop(None if max_wall is None else parse_duration(max_wall))
     if isinstance(config, (str, os.PathLike)):
         if out is None:
             out = default_output(config)
@@ -502,24 +665,39 @@ def run(
             f"an interrupted run is in {parts}; pass --resume to continue it or --force to discard it"
         )
     if resume and out.exists() and not parts.exists():
+        status, reason = trajectory.read_status(out)
+        if status != "complete":
+            raise RunError(-1, math.nan, f"an earlier run failed: {reason}", trajectory=out)
         return out  # already complete
     if threads is not None:
         import numba
 
         numba.set_num_threads(int(threads))
-    return _Runner(cfg, out, parts, progress, 1 if threads is None else int(threads)).execute(
-        resume
-    )
+    runner = _Runner(cfg, out, parts, progress, 1 if threads is None else int(threads), stop)
+    return runner.execute(resume)
+
+
+def _one_line(err: BaseException) -> str:
+    return f"{type(err).__name__}: {err}".replace("\n", " ")
+
+
+#: what a checkpoint or segment that cannot be read raises
+_UNREADABLE = (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile)
 
 
 class _Runner:
-    def __init__(self, cfg: RunConfig, out: Path, parts: Path, progress, threads: int = 1):
+    def __init__(
+        self, cfg: RunConfig, out: Path, parts: Path, progress, threads: int = 1, stop=None
+    ):
         self.cfg = cfg
         self.threads = threads
         self.out = out
         self.parts = parts
         self.progress = sys.stderr.isatty() if progress is None else bool(progress)
         self.ckpt = parts / "checkpoint.npz"
+        self.prev = parts / "checkpoint.prev.npz"  # the one before: a fallback
+        self.stop = _Stop(None) if stop is None else stop
+        self.failure: dict | None = None
 
     def _initial(self) -> tuple[State, Box]:
         from .packing import random_packing
@@ -533,10 +711,25 @@ class _Runner:
         state = State(0, box.wrap(x), x.copy(), p, box.tilt, rng, 0.0, 0, True, cfg.dt, cfg.dt)
         return state, box
 
-    def _save_checkpoint(self, state: State, n_segments: int, complete: bool = False) -> None:
+    def _write(self, path: Path, keep_previous=None, **arrays) -> None:
+        t0 = time.monotonic()
+        try:
+            _atomic_savez(path, keep_previous, **arrays)
+        except OSError as err:
+            raise CheckpointError(
+                f"cannot write {path}: {err.strerror or err}; the run's data up to its last "
+                f"checkpoint is kept in {self.parts}: make room (or raise the limit) and rerun "
+                "with --resume"
+            ) from None
+        self.stop.longest_write = max(self.stop.longest_write, time.monotonic() - t0)
+
+    def _save_checkpoint(
+        self, state: State, n_segments: int, complete: bool = False, failure=None
+    ) -> None:
         guess = self.sim.warm_start_to_save(state)
-        _atomic_savez(
+        self._write(
             self.ckpt,
+            self.prev,
             step=np.int64(state.step),
             x=state.x,
             xu=state.xu,
@@ -553,44 +746,106 @@ class _Runner:
             guess=np.zeros(0) if guess is None else guess,
             n_segments=np.int64(n_segments),
             complete=np.bool_(complete),
+            failure=np.array(json.dumps(failure)),
             config=np.array(dump_config(self.cfg)),
         )
 
-    def _load_checkpoint(self):
-        with np.load(self.ckpt) as z:
-            saved = str(z["config"])
-            if saved != dump_config(self.cfg):
-                raise ConfigError(
-                    f"the configuration differs from the one the checkpoint in {self.parts} was "
-                    "made with; rerun with the same configuration, or pass --force to start over"
+    def _load_checkpoint(self, path: Path):
+        """The resume point stored in ``path``; CheckpointError if it cannot be read."""
+        try:
+            with np.load(path) as z:
+                saved = str(z["config"])
+                if saved != dump_config(self.cfg):
+                    raise ConfigError(
+                        f"the configuration differs from the one the checkpoint in {self.parts} "
+                        "was made with; rerun with the same configuration, or pass --force to "
+                        "start over"
+                    )
+                rng = np.random.default_rng()
+                rng.bit_generator.state = json.loads(str(z["rng"]))
+                state = State(
+                    int(z["step"]),
+                    z["x"].copy(),
+                    z["xu"].copy(),
+                    z["p"].copy(),
+                    float(z["tilt"]),
+                    rng,
+                    float(z["time"]),
+                    int(z["mark"]),
+                    bool(z["on_grid"]),
+                    float(z["dt_next"]),
+                    float(z["last_dt"]),
+                    int(z["retries"]),
                 )
-            rng = np.random.default_rng()
-            rng.bit_generator.state = json.loads(str(z["rng"]))
-            state = State(
-                int(z["step"]),
-                z["x"].copy(),
-                z["xu"].copy(),
-                z["p"].copy(),
-                float(z["tilt"]),
-                rng,
-                float(z["time"]),
-                int(z["mark"]),
-                bool(z["on_grid"]),
-                float(z["dt_next"]),
-                float(z["last_dt"]),
-                int(z["retries"]),
-            )
-            box = Box(z["L"], state.tilt)
-            guess = z["guess"].copy() if z["guess"].size else None
-            return state, box, int(z["n_segments"]), bool(z["complete"]), guess
+                box = Box(z["L"], state.tilt)
+                guess = z["guess"].copy() if z["guess"].size else None
+                failure = json.loads(str(z["failure"])) if "failure" in z.files else None
+                return state, box, int(z["n_segments"]), bool(z["complete"]), failure, guess
+        except ConfigError:
+            raise
+        except _UNREADABLE as err:
+            raise CheckpointError(f"cannot read checkpoint {path}: {_one_line(err)}") from None
 
     def _segment(self, k: int) -> Path:
         return self.parts / f"segment_{k:06d}.npz"
 
+    def _read_segment(self, k: int) -> dict:
+        """Every array of segment k, read in full (zip CRCs checked)."""
+        path = self._segment(k)
+        try:
+            with np.load(path) as z:
+                return {name: z[name] for name in (*trajectory.FRAME_VARS, *trajectory.SERIES_VARS)}
+        except _UNREADABLE as err:
+            raise CheckpointError(f"cannot read segment {path}: {_one_line(err)}") from None
+
+    def _resume_point(self):
+        """The newest checkpoint that can be read and whose segments can be read.
+
+        None if no checkpoint was ever written (nothing to lose: start over).
+        A damaged newest checkpoint or segment falls back to the previous
+        checkpoint, with a warning; a resumed run from either is bitwise the
+        same.  CheckpointError, saying what to delete, if no state is usable.
+        """
+        found, problems = [], []
+        for path in (self.ckpt, self.prev):
+            if path.exists():
+                try:
+                    found.append((path, self._load_checkpoint(path)))
+                except CheckpointError as err:
+                    log.warning("%s", err)
+                    problems.append(str(err))
+        advice = (
+            f"delete {self.parts} (rm -r) to start this run over, or pass --force "
+            "(which does the same)"
+        )
+        if not found:
+            if problems:
+                raise CheckpointError(f"{'; '.join(problems)}; no readable state: {advice}")
+            return None
+        bad = None  # the first segment that cannot be read
+        for k in range(max(point[2] for _, point in found)):
+            try:
+                self._read_segment(k)
+            except CheckpointError as err:
+                log.warning("%s", err)
+                problems.append(str(err))
+                bad = k
+                break
+        for path, point in found:
+            if bad is None or point[2] <= bad:
+                if problems:
+                    log.warning(
+                        "resuming from %s (t = %.6g), the last readable state", path, point[0].time
+                    )
+                return point
+        raise CheckpointError(f"{problems[-1]}; no readable checkpoint precedes it: {advice}")
+
     def execute(self, resume: bool) -> Path:
         complete = False
-        if resume and self.ckpt.exists():
-            state, box, n_seg, complete, guess = self._load_checkpoint()
+        failure = None
+        point = self._resume_point() if resume and self.parts.exists() else None
+        if point is not None:
+            state, box, n_seg, complete, failure, guess = point
             for stale in self.parts.glob(".*.tmp"):
                 stale.unlink()  # a write that was interrupted
             for seg in self.parts.glob("segment_*.npz"):
@@ -607,9 +862,32 @@ class _Runner:
             n_seg = 0
             self.sim = Simulation(self.cfg, box, self.threads)
             self._save_checkpoint(state, n_seg)
-        if not complete:
-            n_seg = self._loop(state, n_seg, self.cfg.n_steps)
-        return self._assemble(n_seg)
+        with self.stop:
+            if not complete:
+                n_seg = self._loop(state, n_seg, self.cfg.n_steps)
+                failure = self.failure
+            out = self._assemble(n_seg, failure)
+        if failure is not None:
+            raise RunError(**failure, trajectory=out)
+        return out
+
+    def _checkpoint(self, buf, state: State, n_seg: int, complete=False, failure=None) -> int:
+        """Write the buffered records as segment n_seg, then the checkpoint; the new count."""
+        self._write(self._segment(n_seg), **_buffer_arrays(buf, self.cfg.N))
+        self._save_checkpoint(state, n_seg + 1, complete, failure)
+        return n_seg + 1
+
+    def _failed(self, err: RunError, buf, state: State, n_seg: int) -> int:
+        """Keep what was recorded up to a physical failure; the run ends as 'failed'."""
+        log.warning("%s", err)
+        self.failure = dict(
+            step=err.step,
+            time=err.time,
+            cause=err.cause,
+            particles=list(err.particles),
+            kind=err.kind,
+        )
+        return self._checkpoint(buf, state, n_seg, complete=True, failure=self.failure)
 
     def _loop(self, state: State, n_seg: int, n_steps: int) -> int:
         from tqdm import tqdm
@@ -617,17 +895,15 @@ class _Runner:
         cfg = self.cfg
         o = cfg.output
         buf = _empty_buffer()
-        n = cfg.N
         fixed = cfg.integrator != "adaptive"
         bar = tqdm(total=n_steps, initial=state.mark, disable=not self.progress, unit="dt")
         try:
             while True:
+                t_step = time.monotonic()
                 try:
                     ev = self.sim.evaluate(state)
                 except RunError as err:
-                    raise RunError(
-                        err.step, err.time, err.cause, err.particles, self.ckpt
-                    ) from None
+                    return self._failed(err, buf, state, n_seg)
                 k = state.step
                 t = state.time
                 end = self.sim.is_end(state)
@@ -652,27 +928,28 @@ class _Runner:
                     buf["stresslet_hydro"].append(to_pairs(ev["S"]))
                     buf["stresslet_inter"].append(to_pairs(ev["virial"]))
                 if end:
-                    _atomic_savez(self._segment(n_seg), **_buffer_arrays(buf, n))
-                    n_seg += 1
-                    self._save_checkpoint(state, n_seg, complete=True)
-                    return n_seg
+                    return self._checkpoint(buf, state, n_seg, complete=True)
                 mark = state.mark
                 try:
                     state = self.sim.advance(state, ev)
                 except RunError as err:
-                    raise RunError(
-                        err.step, err.time, err.cause, err.particles, self.ckpt
-                    ) from None
+                    return self._failed(err, buf, state, n_seg)
                 bar.update(state.mark - mark)
-                if self.sim.on_cadence(state, o.checkpoint_every):
-                    _atomic_savez(self._segment(n_seg), **_buffer_arrays(buf, n))
-                    n_seg += 1
-                    self._save_checkpoint(state, n_seg)
+                stop = self.stop
+                stop.longest_step = max(stop.longest_step, time.monotonic() - t_step)
+                saved = self.sim.on_cadence(state, o.checkpoint_every)
+                if saved:
+                    n_seg = self._checkpoint(buf, state, n_seg)
                     buf = _empty_buffer()
+                why = stop.why()
+                if why is not None:
+                    if not saved:
+                        n_seg = self._checkpoint(buf, state, n_seg)
+                    raise RunStopped(why, state.step, state.time, self.parts)
         finally:
             bar.close()
 
-    def _assemble(self, n_seg: int) -> Path:
+    def _assemble(self, n_seg: int, failure=None) -> Path:
         cfg = self.cfg
         attrs = dict(cfg.flat())
         attrs.update(
@@ -682,13 +959,22 @@ class _Runner:
             units=trajectory.UNITS,
             conventions=trajectory.CONVENTIONS,
             config=dump_config(cfg),
+            status="complete" if failure is None else "failed",
+            status_reason="" if failure is None else RunError(**failure).reason,
         )
 
         def chunks():
             for k in range(n_seg):
-                with np.load(self._segment(k)) as z:
-                    yield {name: z[name] for name in z.files}
+                yield self._read_segment(k)
 
-        trajectory.write_trajectory(self.out, cfg.N, attrs, chunks())
+        try:
+            trajectory.write_trajectory(self.out, cfg.N, attrs, chunks())
+        except CheckpointError as err:
+            raise CheckpointError(f"{err}; rerun with --resume to redo it") from None
+        except (OSError, RuntimeError) as err:  # netCDF/HDF5 report write errors as RuntimeError
+            raise CheckpointError(
+                f"cannot write {self.out}: {_one_line(err)}; the run's data is kept in "
+                f"{self.parts}: make room (or raise the limit) and rerun with --resume"
+            ) from None
         shutil.rmtree(self.parts)
         return self.out

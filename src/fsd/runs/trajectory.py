@@ -3,7 +3,10 @@
 Dimensions: ``frame`` and ``sample`` (unlimited), ``particle``, ``spatial``
 (3) and ``pair`` (6: xx, xy, xz, yy, yz, zz).  Frames hold positions,
 orientations and per-particle stresslets; samples hold the cheap per-step
-scalars.  Files are written with netCDF4 and read with xarray.
+scalars.  The global attributes hold every run parameter and the run's
+``status``: "complete", or "failed" with a ``status_reason`` such as
+"overlap at t = 17.8 (step 712): …" when a physical failure stopped the run
+(the file then holds everything recorded up to the failure).  Files are written with netCDF4 and read with xarray.
 """
 
 from __future__ import annotations
@@ -80,6 +83,16 @@ def write_trajectory(path, n_particles: int, attrs: dict, chunks) -> Path:
     tmp = path.with_name(path.name + ".tmp")
     if tmp.exists():
         tmp.unlink()
+    try:
+        _write(netCDF4, tmp, n_particles, attrs, chunks)
+    except BaseException:
+        tmp.unlink(missing_ok=True)  # e.g. disk full: free the space, keep nothing half-written
+        raise
+    os.replace(tmp, path)
+    return path
+
+
+def _write(netCDF4, tmp, n_particles, attrs, chunks) -> None:
     with netCDF4.Dataset(tmp, "w", format="NETCDF4") as ds:
         ds.createDimension("frame", None)
         ds.createDimension("sample", None)
@@ -107,8 +120,22 @@ def write_trajectory(path, n_particles: int, attrs: dict, chunks) -> Path:
                     ds[name][ns : ns + ks] = chunk[name]
             nf += kf
             ns += ks
-    os.replace(tmp, path)
-    return path
+
+
+def read_status(path) -> tuple[str, str]:
+    """The ``status`` and ``status_reason`` attributes of a trajectory.
+
+    "complete" for a run that reached t_end, "failed" for one that stopped on
+    a physical failure (the reason says which, and when).  Files written
+    before the attributes existed are complete runs.
+    """
+    import netCDF4
+
+    with netCDF4.Dataset(path) as ds:
+        names = ds.ncattrs()
+        status = str(ds.getncattr("status")) if "status" in names else "complete"
+        reason = str(ds.getncattr("status_reason")) if "status_reason" in names else ""
+    return status, reason
 
 
 def open_trajectory(path):
