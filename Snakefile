@@ -19,3 +19,4 @@ rule all:
     default_target: True
     input:
         expand("results/figures/{fig}.{ext}", fig=CFG.figures, ext=("pdf", "png")),
+        "results/tables/failures.csv",

@@ -132,3 +132,28 @@ def test_average_seeds_uses_the_spread_across_seeds():
     assert out.loc[0, "eta_r_err"] == pytest.approx(np.sqrt(0.5) / 2)
     # a single seed is left as it was
     assert (out.loc[1, "pxpy"], out.loc[1, "pxpy_err"]) == (5.0, 0.2)
+
+
+def test_status_columns_reach_the_scalar_and_wide_tables(rng, tmp_path):
+    old = _run(rng, 0.4, 0.003, pi=0.02, phi_int=0.0012, seed=1)  # no status attribute
+    failed = _run(rng, 0.4, 0.003, pi=0.02, phi_int=0.0012, seed=2)
+    failed.attrs.update(status="failed", status_reason="overlap at t = 17.8 (step 712)")
+    paths = []
+    for name, ds in (("old", old), ("failed", failed)):
+        df = tables.reduce_scalars(ds, t0=0.0, dynamics=False)
+        paths.append(tables.write_table(df, tmp_path / f"{name}.csv"))
+    got = {name: tables.read_table(p) for name, p in zip(("old", "failed"), paths)}
+    assert set(got["old"]["status"]) == {"complete"}
+    assert set(got["failed"]["status"]) == {"failed"}
+    wide = tables.wide_table(tables.merge_tables(paths)).sort_values("seed")
+    assert wide["status"].tolist() == ["complete", "failed"]
+    assert wide["status_reason"].tolist() == ["", "overlap at t = 17.8 (step 712)"]
+    # a merged table from before the columns existed: every run complete
+    legacy = tables.merge_tables(paths).drop(columns=["status", "status_reason"])
+    assert set(tables.wide_table(legacy)["status"]) == {"complete"}
+    # averaging seeds: the failed seed is left out of the mean and named
+    avg = tables.average_seeds(wide)
+    assert len(avg) == 1 and avg["seeds"].iloc[0] == 1 and avg["status"].iloc[0] == "complete"
+    assert avg["Sigma_xy"].iloc[0] == wide["Sigma_xy"].iloc[0]
+    assert avg["status_reason"].iloc[0] == "seed 2: overlap at t = 17.8 (step 712)"
+    assert tables.average_seeds(wide.iloc[1:])["status"].iloc[0] == "failed"

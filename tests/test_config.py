@@ -113,3 +113,59 @@ def test_readme_run_configuration_is_valid_and_shows_the_defaults():
         assert getattr(cfg, key) == getattr(defaults, key), key
     for key in ("N", "phi", "model", "tolerance", "integrator", "dt", "t_end", "max_overlap"):
         assert getattr(cfg, key) == getattr(defaults, key), key
+
+
+def test_yaml_syntax_error_names_the_file_and_the_line(tmp_path):
+    p = write(tmp_path, "phi: 0.2\nN: [64\nseed: 3\n")
+    with pytest.raises(ConfigError) as exc:
+        load_config(p)
+    msg = str(exc.value)
+    assert "\n" not in msg and str(p) in msg
+    # the parser stops at line 3; the sequence it was reading opened at line 2
+    assert "at line 3, column 5" in msg and "flow sequence at line 2, column 4" in msg
+
+
+@pytest.mark.parametrize(
+    "data, named",
+    [
+        (
+            {"N": 60, "initial": {"orientations": "balanced"}},
+            "'N' = 60, field 'initial.orientations'",
+        ),
+        ({"dt": 1.0, "t_end": 0.5}, "field 'dt' = 1.0, field 't_end' = 0.5:"),
+        ({"squirmer": {"tau_r": 1.0, "d_r": 2.0}}, "'squirmer.tau_r' = 1.0, field 'squirmer.d_r'"),
+        (
+            {"adaptive": {"dt_min": 0.2, "dt_max": 0.1}},
+            "'adaptive.dt_min' = 0.2, field 'adaptive.dt_max'",
+        ),
+        (
+            {"integrator": "adaptive", "dt": 0.5},
+            "'dt' = 0.5, field 'adaptive.dt_min' = (default), field 'adaptive.dt_max' = (default)",
+        ),
+    ],
+)
+def test_cross_field_errors_name_the_fields(data, named):
+    with pytest.raises(ConfigError) as exc:
+        validate(data)
+    msg = str(exc.value)
+    assert named in msg
+    assert "(top level)" not in msg and "squirmer=" not in msg
+
+
+def test_workflow_config_errors_name_the_fields_and_the_yaml_line(tmp_path):
+    from fsd.workflow_config import WorkflowConfigError, load_workflow_config
+
+    repo = Path(__file__).resolve().parents[1]
+    cfg = yaml.safe_load((repo / "config" / "ci.yaml").read_text())
+    cfg["scenes"]["shakers"]["integrator"] = "heun"
+    with pytest.raises(WorkflowConfigError) as exc:
+        load_workflow_config(cfg)
+    msg = str(exc.value)
+    assert "field 'scenes.shakers.integrator' = 'heun', field 'scenes.shakers.adaptive'" in msg
+    assert "(top level)" not in msg
+    p = tmp_path / "wf.yaml"
+    p.write_text("scenes:\n  shakers: {N: [16\n")
+    with pytest.raises(
+        WorkflowConfigError, match=rf"{re.escape(str(p))} is not valid YAML at line 3"
+    ):
+        load_workflow_config(p)

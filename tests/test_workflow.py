@@ -77,8 +77,10 @@ def test_dry_run_builds_expected_jobs(wf, name):
         "reduce_curves",
         "merge_scalars",
         "merge_long",
+        "failures",
         "all",
     }
+    assert stats["failures"] == 1
     assert stats["all"] == 1
     assert not (wf / "results").exists(), "a dry run must not write results"
 
@@ -142,6 +144,11 @@ def test_paper_dry_run_with_slurm_profile_resources(wf, tmp_path):
     assert f"runtime={size['resources']['runtime']}" in block
     assert f"NUMBA_NUM_THREADS={size['threads']} " in block
     assert f"--threads {size['threads']} " in block
+    # under SLURM the run stops with a checkpoint before the job's time limit:
+    # the runtime less 10 % (at least 2 minutes), in seconds
+    runtime = 60 * size["resources"]["runtime"]
+    assert f"${{SLURM_JOB_ID:+--max-wall {int(runtime - max(120, 0.1 * runtime))}}}" in block
+    assert prof["retries"] >= 10  # resubmissions that carry a run through its time limits
     assert "slurm_account=YOUR_ACCOUNT" in text
 
 
@@ -300,7 +307,21 @@ def test_changing_one_plot_script_reruns_only_that_figure(tmp_path):
     reason="runs the whole CI workflow (minutes); set FSD_WORKFLOW_E2E=1",
 )
 def test_ci_workflow_end_to_end(tmp_path):
+    """The CI workflow, with one cell forced to fail: it still finishes, and lists the cell.
+
+    The run configuration of one sheared dense cell is edited after the
+    workflow wrote it (no repulsion, max_overlap 0.02): the run overlaps
+    within t < 1 of its t_end = 3 and its job ends with the trajectory marked
+    failed; every figure is still drawn.
+    """
     wf = _copy(tmp_path)
+    cell = "shakers/N16_phi0.4_B10_B20.2_trinf_gd1_s1"
+    conf = f"results/configs/{cell}.yaml"
+    res = _snakemake(wf, "-j1", conf, "--configfile", "config/ci.yaml")  # target first
+    assert res.returncode == 0, res.stderr[-2000:]
+    forced = yaml.safe_load((wf / conf).read_text())
+    forced.update(repulsion={"F0": 0.0, "kappa": 100.0}, max_overlap=0.02)
+    (wf / conf).write_text(yaml.safe_dump(forced, sort_keys=False))
     res = _snakemake(wf, "-j2", "--configfile", "config/ci.yaml", timeout=1800)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
@@ -308,6 +329,24 @@ def test_ci_workflow_end_to_end(tmp_path):
         for ext in ("pdf", "png"):
             f = wf / "results" / "figures" / f"{fig}.{ext}"
             assert f.exists() and f.stat().st_size > 1000, f
+    # the failure: in the trajectory, the failures table, the log and the merged tables
+    import pandas as pd
+
+    from fsd.runs.trajectory import read_status
+
+    status, reason = read_status(wf / "results" / "runs" / f"{cell}.nc")
+    assert status == "failed" and reason.startswith("overlap at t = "), reason
+    failures = pd.read_csv(wf / "results" / "tables" / "failures.csv")
+    assert failures["run"].tolist() == [cell]
+    assert failures["status_reason"].iloc[0] == reason
+    assert "a failed run" in (wf / "results" / "logs" / "simulate" / f"{cell}.log").read_text()
+    wide = pd.read_csv(wf / "results" / "tables" / "fig_visc" / "scalars.csv")
+    marked = wide[(wide["phi"] == 0.4) & (wide["B2"] == 0.2) & (wide["shear_rate"] == 1.0)]
+    assert marked["status"].tolist() == ["failed"]
+    assert (wide.drop(marked.index)["status"] == "complete").all()
+    # and in the report
+    res = _snakemake(wf, "--configfile", "config/ci.yaml", "--report", "report.zip")
+    assert res.returncode == 0, res.stderr[-2000:]
 
 
 # -- every plotting function, in process ------------------------------------------

@@ -7,7 +7,12 @@ executor: slurm
 jobs: 200
 latency-wait: 60
 rerun-incomplete: true
-retries: 1
+# A simulation longer than its job's time limit (scenes.<scene>.resources.runtime)
+# stops before the limit with a checkpoint (fsd run --max-wall, exit 75) and is
+# resubmitted; each attempt continues from the checkpoint (--resume).  So a run
+# can span retries + 1 time limits: raise it for runs longer than that.  A
+# physical failure (overlap, GMRES) ends its job successfully and is not retried.
+retries: 20
 printshellcmds: true
 default-resources:
   slurm_account: "YOUR_ACCOUNT"

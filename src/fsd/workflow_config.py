@@ -20,7 +20,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from .runs.config import Adaptive, ConfigError, validate
+from .runs.config import Adaptive, ConfigError, FieldsError, cross_fields, validate, yaml_error
 
 __all__ = [
     "WorkflowConfigError",
@@ -131,15 +131,17 @@ class Scene(_Strict):
         for name in ("phi", "shear_rate"):
             vals = getattr(self, name)
             if len({number(v) for v in vals}) != len(vals):
-                raise ValueError(f"{name} has repeated values: {vals}")
+                raise FieldsError(f"{name} has repeated values: {vals}", name)
         if self.adaptive is not None and self.integrator != "adaptive":
-            raise ValueError(
+            raise FieldsError(
                 f"adaptive settings are given but integrator is {self.integrator!r}: "
-                "set integrator: adaptive or remove them"
+                "set integrator: adaptive or remove them",
+                "integrator",
+                "adaptive",
             )
         for v in self.N:
             if v < 2:
-                raise ValueError(f"N = {v}: needs at least 2 particles")
+                raise FieldsError(f"N = {v}: needs at least 2 particles", "N")
         return self
 
 
@@ -180,12 +182,18 @@ class WorkflowConfig(_Strict):
     def _figures(self):
         for fig in self.figures:
             if fig not in FIGURES:
-                raise ValueError(f"unknown figure {fig!r} (known: {', '.join(FIGURES)})")
+                raise FieldsError(
+                    f"unknown figure {fig!r} (known: {', '.join(FIGURES)})", "figures"
+                )
             for scene in FIGURES[fig]:
                 if scene == "shakers_rest":
                     continue  # optional: extra volume fractions at rest
                 if getattr(self.scenes, scene) is None:
-                    raise ValueError(f"figure {fig} needs scene {scene!r}, which is not configured")
+                    raise FieldsError(
+                        f"figure {fig} needs scene {scene!r}, which is not configured",
+                        "figures",
+                        f"scenes.{scene}",
+                    )
         return self
 
 
@@ -193,7 +201,10 @@ def _format_errors(err: ValidationError) -> str:
     lines = []
     for e in err.errors():
         field = ".".join(str(p) for p in e["loc"]) or "(top level)"
-        if e["type"] == "extra_forbidden":
+        crossed = cross_fields(e)
+        if crossed is not None:
+            lines.append(crossed)
+        elif e["type"] == "extra_forbidden":
             lines.append(f"unknown key '{field}'")
         else:
             lines.append(f"'{field}' = {e.get('input')!r}: {e['msg']}")
@@ -209,7 +220,12 @@ def load_workflow_config(data: Any) -> WorkflowConfig:
         return data
     if not isinstance(data, dict):
         with open(data) as fh:
-            data = yaml.safe_load(fh)
+            try:
+                data = yaml.safe_load(fh)
+            except yaml.YAMLError as err:
+                raise WorkflowConfigError(
+                    yaml_error(f"workflow configuration {data}", err)
+                ) from None
     if not isinstance(data, dict):
         raise WorkflowConfigError("invalid workflow configuration: expected a mapping")
     try:

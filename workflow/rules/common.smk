@@ -41,6 +41,13 @@ wildcard_constraints:
     table="|".join(("samples", "frames") + CURVES),
 
 
+def max_wall_seconds(runtime_minutes):
+    """--max-wall of a simulate job: its runtime less a margin of 10 % (at least 2 min,
+    at most half the runtime) for Python's start, the last step and the checkpoint."""
+    total = 60.0 * float(runtime_minutes)
+    return int(total - min(max(120.0, 0.1 * total), 0.5 * total))
+
+
 def scene_of(name):
     return getattr(CFG.scenes, RUNS[name][0].scene)
 
@@ -51,6 +58,17 @@ def run_setting(wildcards, key):
     if key == "threads":
         return scene.threads
     return getattr(scene.resources, key)
+
+
+def _figure_runs():
+    names = set()
+    for fig in CFG.figures:
+        for kind_names in figure_inputs(CFG, fig).values():
+            names.update(kind_names)
+    return sorted(names)
+
+
+FIGURE_RUNS = _figure_runs()  # every run some figure reads
 
 
 def fig_tables(fig, kind, pattern):

@@ -46,13 +46,38 @@ _MATCH = ("N", "phi", "B1", "B2", "tau_r", "model")
 
 
 def run_parameters(ds) -> dict:
-    """The identifying parameters of a run, from the global attributes."""
+    """The identifying parameters of a run, from the global attributes, and its status.
+
+    ``status`` is "complete" or "failed" (a physical failure stopped the run;
+    its tables hold what was recorded up to it) and ``status_reason`` says
+    why ("overlap at t = …").  Trajectories written before the attribute
+    existed are complete runs.
+    """
     out = {}
     for k in RUN_KEYS:
         out[k] = str(ds.attrs.get(k, "")) if k == "model" else C.attr(ds, k, math.nan)
     out["N"] = int(ds.sizes["particle"])
     out["kind"] = _kind(out)
+    out["status"] = str(ds.attrs.get("status", "complete"))
+    out["status_reason"] = str(ds.attrs.get("status_reason", ""))
     return out
+
+
+#: the status columns of every table (``run_parameters``)
+STATUS = ("status", "status_reason")
+
+
+def _with_status(df: pd.DataFrame) -> pd.DataFrame:
+    """``df`` with the status columns; tables made before they existed are complete runs."""
+    df = df.copy()
+    if "status" not in df.columns:
+        df["status"] = "complete"
+    df["status"] = ["complete" if pd.isna(v) else str(v) for v in df["status"]]
+    if "status_reason" not in df.columns:
+        df["status_reason"] = ""
+    # CSV reads an empty reason back as NaN
+    df["status_reason"] = ["" if pd.isna(v) else str(v) for v in df["status_reason"]]
+    return df
 
 
 def _kind(p) -> str:
@@ -210,14 +235,16 @@ def wide_table(df: pd.DataFrame) -> pd.DataFrame:
     """One row per run: columns ``<quantity>`` and ``<quantity>_err`` from a merged scalar table.
 
     Runs repeated with several seeds stay separate rows (``seed`` is a key).
+    Each row carries its run's ``status`` and ``status_reason``.
     """
+    df = _with_status(df)
     keys = [k for k in RUN_KEYS if k in df.columns] + ["kind"]
     keys = [k for k in keys if k in df.columns]
     idx = df[keys].apply(lambda col: col.map(str)).agg("|".join, axis=1)
     val = df.assign(_run=idx).pivot_table(index="_run", columns="quantity", values="value")
     err = df.assign(_run=idx).pivot_table(index="_run", columns="quantity", values="stderr")
     err.columns = [f"{c}_err" for c in err.columns]
-    first = df.assign(_run=idx).groupby("_run")[keys + ["t0", "settled"]].first()
+    first = df.assign(_run=idx).groupby("_run")[keys + ["t0", "settled", *STATUS]].first()
     return pd.concat([first, val, err], axis=1).reset_index(drop=True)
 
 
@@ -236,11 +263,14 @@ def add_rest_normalisation(wide: pd.DataFrame) -> pd.DataFrame:
 
     The partner of a run is the γ̇ = 0 run with equal (N, φ, B1, B2, τ_r,
     model); several seeds of the partner are averaged (errors combined as the
-    error of a mean of independent runs).  Runs without partner get NaN.
+    error of a mean of independent runs); failed rest runs (``status``) are
+    not used.  Runs without partner get NaN.
     """
     out = wide.copy()
     keys = [k for k in _MATCH if k in out.columns]
     rest = out[out["shear_rate"] == 0]
+    if "status" in rest.columns:
+        rest = rest[rest["status"] == "complete"]  # a failed rest run is no reference
 
     def _agg(g):
         res = {}
@@ -288,16 +318,29 @@ def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
     time-block errors combined as for a mean of independent runs,
     sqrt(Σ σ²)/n.  With one seed the row is unchanged.  A column ``seeds`` gives
     the number of runs averaged; ``seed`` is the smallest of them.
+
+    Failed runs (``status`` other than "complete") are left out of the mean
+    when the point has a complete one; the point is "failed" only if every
+    seed failed, and its ``status_reason`` names each failed seed either way.
     """
     if wide.empty or "seed" not in wide.columns:
         return wide.assign(seeds=1) if not wide.empty else wide
+    wide = _with_status(wide)
     keys = [k for k in (*RUN_KEYS, "kind") if k in wide.columns and k != "seed"]
     quantities = [
         c for c in wide.columns if f"{c}_err" in wide.columns and c not in keys and c != "seed"
     ]
     rows = []
     for _, g in wide.groupby(keys, dropna=False, sort=False):
+        good = g["status"] == "complete"
+        failed = g[~good]
+        reason = "; ".join(
+            f"seed {s:g}: {r}" for s, r in zip(failed["seed"], failed["status_reason"])
+        )
+        g = g[good] if good.any() else g
         row = g.iloc[0].copy()
+        row["status"] = "complete" if good.any() else "failed"
+        row["status_reason"] = reason
         row["seed"] = g["seed"].min()
         row["seeds"] = len(g)
         if len(g) > 1:

@@ -24,6 +24,58 @@ class ConfigError(ValueError):
     """A run configuration that cannot be used, with a message for people."""
 
 
+class FieldsError(ValueError):
+    """A check across several fields; ``fields`` are their dotted names in the model checked.
+
+    The error messages then name those fields and their values instead of
+    the whole model ("field 'N' = 60, field 'initial.orientations' = 'balanced': ...").
+    """
+
+    def __init__(self, message: str, *fields: str):
+        super().__init__(message)
+        self.fields = fields
+
+
+class _Default:
+    def __repr__(self):
+        return "(default)"
+
+
+def _lookup(data, dotted: str):
+    for part in dotted.split("."):
+        if not isinstance(data, dict) or part not in data:
+            return _Default()  # not given: the field's default
+        data = data[part]
+    return data
+
+
+def cross_fields(error: dict) -> str | None:
+    """ "field 'a' = 1, field 'b.c' = 2: message" for a pydantic error raised as
+    :class:`FieldsError`, None for any other error."""
+    cause = (error.get("ctx") or {}).get("error")
+    if not isinstance(cause, FieldsError):
+        return None
+    prefix = "".join(f"{p}." for p in error["loc"])
+    named = ", ".join(
+        f"field '{prefix}{f}' = {_lookup(error.get('input'), f)!r}" for f in cause.fields
+    )
+    return f"{named}: {cause}"
+
+
+def yaml_error(what: str, err: yaml.YAMLError) -> str:
+    """One line naming the file, line and column of a YAML syntax error."""
+    mark = getattr(err, "problem_mark", None) or getattr(err, "context_mark", None)
+    problem = getattr(err, "problem", None) or str(err).replace("\n", " ")
+    text = f"{what} is not valid YAML"
+    if mark is not None:
+        text += f" at line {mark.line + 1}, column {mark.column + 1}"
+    text += f": {problem}"
+    ctx, cmark = getattr(err, "context", None), getattr(err, "context_mark", None)
+    if ctx and cmark is not None and cmark is not mark:
+        text += f" ({ctx} at line {cmark.line + 1}, column {cmark.column + 1})"
+    return text
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
 
@@ -44,7 +96,7 @@ class Squirmer(_Strict):
     @model_validator(mode="after")
     def _one_noise_parameter(self):
         if self.tau_r is not None and self.d_r is not None:
-            raise ValueError("give tau_r or d_r, not both")
+            raise FieldsError("give tau_r or d_r, not both", "tau_r", "d_r")
         return self
 
     @property
@@ -103,7 +155,11 @@ class Adaptive(_Strict):
     @model_validator(mode="after")
     def _ordered(self):
         if self.dt_min > self.dt_max:
-            raise ValueError(f"adaptive.dt_min = {self.dt_min} exceeds dt_max = {self.dt_max}")
+            raise FieldsError(
+                f"adaptive.dt_min = {self.dt_min} exceeds dt_max = {self.dt_max}",
+                "dt_min",
+                "dt_max",
+            )
         return self
 
 
@@ -147,16 +203,21 @@ class RunConfig(_Strict):
     @model_validator(mode="after")
     def _consistent(self):
         if self.dt > self.t_end:
-            raise ValueError(f"dt = {self.dt} exceeds t_end = {self.t_end}")
+            raise FieldsError(f"dt = {self.dt} exceeds t_end = {self.t_end}", "dt", "t_end")
         if self.initial.orientations == "balanced" and self.N % 8:
-            raise ValueError(
-                f"initial.orientations = 'balanced' needs N divisible by 8, got N = {self.N}"
+            raise FieldsError(
+                f"initial.orientations = 'balanced' needs N divisible by 8, got N = {self.N}",
+                "N",
+                "initial.orientations",
             )
         a = self.adaptive
         if self.integrator == "adaptive" and not a.dt_min <= self.dt <= a.dt_max:
-            raise ValueError(
+            raise FieldsError(
                 f"dt = {self.dt} is outside [adaptive.dt_min, adaptive.dt_max] = "
-                f"[{a.dt_min}, {a.dt_max}]"
+                f"[{a.dt_min}, {a.dt_max}]",
+                "dt",
+                "adaptive.dt_min",
+                "adaptive.dt_max",
             )
         return self
 
@@ -262,7 +323,10 @@ def _format(err: ValidationError, source: str) -> str:
         loc = tuple(e["loc"])
         field = ".".join(str(p) for p in loc) or "(top level)"
         value = e.get("input")
-        if e["type"] == "extra_forbidden":
+        crossed = cross_fields(e)
+        if crossed is not None:
+            msg = crossed
+        elif e["type"] == "extra_forbidden":
             msg = f"unknown key '{field}'"
             parent = RunConfig
             for part in loc[:-1]:
@@ -304,7 +368,7 @@ def load_config(path) -> RunConfig:
     try:
         data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
     except yaml.YAMLError as err:
-        raise ConfigError(f"run configuration {path} is not valid YAML: {err}") from None
+        raise ConfigError(yaml_error(f"run configuration {path}", err)) from None
     return validate({} if data is None else data, str(path))
 
 

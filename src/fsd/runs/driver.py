@@ -154,7 +154,10 @@ class RunError(RuntimeError):
 
     @property
     def reason(self) -> str:
-        return f"{self.kind} at t = {self.time:.6g} (step {self.step}): {self.cause}"
+        """E.g. "overlap at t = 17.8 (step 712): surface gap -0.12 is below ..."."""
+        c = self.cause
+        rest = c[len(self.kind) :] if c.startswith(self.kind) else f": {c}"
+        return f"{self.kind} at t = {self.time:.6g} (step {self.step}){rest}"
 
 
 class RunStopped(Exception):
@@ -879,7 +882,6 @@ class _Runner:
 
     def _failed(self, err: RunError, buf, state: State, n_seg: int) -> int:
         """Keep what was recorded up to a physical failure; the run ends as 'failed'."""
-        log.warning("%s", err)
         self.failure = dict(
             step=err.step,
             time=err.time,

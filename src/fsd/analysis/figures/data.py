@@ -24,6 +24,7 @@ __all__ = [
     "reduce_run_curves",
     "merge_scalars",
     "merge_long",
+    "list_failures",
     "load_scalars",
     "shaker_axis",
     "ell_p",
@@ -67,13 +68,37 @@ def _log(path, text):
 
 
 def merge_scalars(paths, out, log=None) -> pd.DataFrame:
-    """One row per run (:func:`wide_table`) with rest normalisations (:func:`add_rest_normalisation`)."""
+    """One row per run (:func:`wide_table`) with rest normalisations (:func:`add_rest_normalisation`).
+
+    Every row has the run's ``status`` ("complete" or "failed") and ``status_reason``.
+    """
     paths = list(paths)
     merged = T.merge_tables(paths)
     wide = T.add_rest_normalisation(T.wide_table(merged)) if len(merged) else pd.DataFrame()
     T.write_table(wide, out)
-    _log(log, f"merged {len(paths)} scalar tables into {len(wide)} rows: {out}")
+    failed = int((wide["status"] != "complete").sum()) if len(wide) else 0
+    _log(log, f"merged {len(paths)} scalar tables into {len(wide)} rows ({failed} failed): {out}")
     return wide
+
+
+def list_failures(trajectories, out, log=None) -> pd.DataFrame:
+    """The runs whose trajectory says ``status`` = "failed": columns ``run`` and
+    ``status_reason`` (``run`` is ``<scene>/<point>`` for workflow paths
+    ``results/runs/<scene>/<point>.nc``).  The table is written even when empty."""
+    from ...runs.trajectory import read_status
+
+    paths = [Path(p) for p in trajectories]
+    rows = []
+    for p in paths:
+        status, reason = read_status(p)
+        if status != "complete":
+            rows.append(
+                {"run": f"{p.parent.name}/{p.stem}", "status": status, "status_reason": reason}
+            )
+    df = pd.DataFrame(rows, columns=["run", "status", "status_reason"])
+    T.write_table(df, out)
+    _log(log, f"{len(paths)} runs, {len(df)} failed: {out}")
+    return df
 
 
 def merge_long(paths, out, log=None) -> pd.DataFrame:
