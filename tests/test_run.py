@@ -171,7 +171,7 @@ def test_overlap_stops_with_step_particles_and_checkpoint(tmp_path):
     assert data["sample_step"][-1] <= err.step
     assert not (tmp_path / "o.nc.parts").exists()
     # resuming a failed run repeats the failure, it does not report success
-    with pytest.raises(RunError, match="an earlier run failed: overlap at t ="):
+    with pytest.raises(RunError, match="^this run failed before: overlap at t ="):
         run(cfg, tmp_path / "o.nc", resume=True)
 
 

@@ -10,6 +10,18 @@ bitwise the same arrays as an uninterrupted run.  When the run ends, the
 segments are assembled into ``<out>`` (again under a temporary name, then
 renamed) and the parts directory is removed.
 
+Faults (README, "Reliability"): the checkpoint before the newest is kept as
+``checkpoint.prev.npz``; a resume that cannot read the newest checkpoint, or
+the segment it was the first to need, warns and continues from the previous
+one (bitwise the same result), and says what to delete when no state is
+readable (:class:`CheckpointError`, also for a write that fails, e.g. at a
+file-size limit).  SIGTERM, SIGINT and the ``max_wall`` budget stop a run at
+the end of the step in progress, with a segment and a checkpoint
+(:class:`RunStopped`).  A physical failure (:class:`RunError`) keeps what
+was recorded up to it: the trajectory is written with the global attribute
+``status = "failed"`` and a ``status_reason``; complete runs have
+``status = "complete"``.
+
 Integrators (``integrator:`` in the configuration):
 
 - ``euler``: explicit Euler–Maruyama at the fixed step ``dt`` (the paper's
@@ -141,7 +153,7 @@ class RunError(RuntimeError):
         self.particles = tuple(int(p) for p in particles)
         self.checkpoint = checkpoint
         self.trajectory = trajectory
-        where = f"run stopped at step {step} (t = {time:.6g}): {cause}"
+        where = cause if step < 0 else f"run stopped at step {step} (t = {time:.6g}): {cause}"
         if self.particles:
             shown = ", ".join(map(str, self.particles[:10]))
             more = f" and {len(self.particles) - 10} more" if len(self.particles) > 10 else ""
@@ -670,7 +682,8 @@ def run(
     if resume and out.exists() and not parts.exists():
         status, reason = trajectory.read_status(out)
         if status != "complete":
-            raise RunError(-1, math.nan, f"an earlier run failed: {reason}", trajectory=out)
+            # the same configuration fails the same way: say so again
+            raise RunError(-1, math.nan, f"this run failed before: {reason}", trajectory=out)
         return out  # already complete
     if threads is not None:
         import numba
