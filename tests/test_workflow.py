@@ -14,6 +14,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
+import zipfile
 
 import pytest
 import yaml
@@ -347,6 +348,8 @@ def test_ci_workflow_end_to_end(tmp_path):
     # and in the report
     res = _snakemake(wf, "--configfile", "config/ci.yaml", "--report", "report.zip")
     assert res.returncode == 0, res.stderr[-2000:]
+    with zipfile.ZipFile(wf / "report.zip") as z:
+        assert any(n.endswith("/failures.csv") for n in z.namelist())
 
 
 # -- every plotting function, in process ------------------------------------------
