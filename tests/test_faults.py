@@ -104,6 +104,25 @@ def test_signal_in_process_adaptive_resume_is_bitwise(tmp_path, monkeypatch):
     same(ref, run(cfg, tmp_path / "s.nc", resume=True))
 
 
+def test_second_signal_stops_at_once_keeping_the_last_checkpoint(tmp_path, monkeypatch):
+    ref, _ = arrays(run(BASE, tmp_path / "ref.nc"))
+    real = driver.Simulation.advance
+
+    def signalled_twice(self, state, ev):
+        if state.step == 137:
+            os.kill(os.getpid(), signal.SIGTERM)
+            os.kill(os.getpid(), signal.SIGTERM)  # the second one interrupts this step
+        return real(self, state, ev)
+
+    monkeypatch.setattr(driver.Simulation, "advance", signalled_twice)
+    with pytest.raises(KeyboardInterrupt):
+        run(BASE, tmp_path / "s.nc")
+    monkeypatch.setattr(driver.Simulation, "advance", real)
+    with np.load(tmp_path / "s.nc.parts" / "checkpoint.npz") as z:
+        assert int(z["step"]) == 120  # the last periodic checkpoint, not one at step 137
+    same(ref, run(BASE, tmp_path / "s.nc", resume=True))
+
+
 def test_max_wall_stops_before_the_budget_and_resumes_bitwise(tmp_path, reference):
     conf, ref = reference
     out = tmp_path / "w.nc"
