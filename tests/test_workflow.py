@@ -161,6 +161,9 @@ def test_lint_is_clean(wf):
         (("scenes", "shakers", "t_ned"), 5.0, "scenes.shakers.t_ned"),
         (("scenes", "abps", "phi"), [0.1, 0.7], "scenes.abps.phi"),  # RunConfig: phi ≤ 0.55
         (("scenes", "shakers", "model"), "stokes", "scenes.shakers.model"),
+        (("scenes", "shakers", "t_end"), {"min": 1, "strian": 5, "max": 9}, "t_end.strian"),
+        (("scenes", "shakers", "t_end"), {"min": 10, "max": 5}, "scenes.shakers.t_end.max"),
+        (("scenes", "abps", "t_end"), {"min": 1, "tau_r": -2, "max": 9}, "scenes.abps.t_end.tau_r"),
     ],
 )
 def test_bad_config_value_stops_before_any_job(wf, tmp_path, path, value, named):
@@ -175,6 +178,48 @@ def test_bad_config_value_stops_before_any_job(wf, tmp_path, path, value, named)
     assert res.returncode != 0
     assert named in res.stdout + res.stderr
     assert not (wf / "results").exists(), "no job may run with an invalid configuration"
+
+
+def test_t_end_rule_gives_the_documented_lengths():
+    """t_end = min(max(min, strain/γ̇, tau_a/|B2|, tau_r·τ_r), max), up to a whole frame interval."""
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    sh = cfg["scenes"]["shakers"]
+    sh.update(
+        phi=[0.1],
+        cases=[{"B2": 0.2}, {"B2": -0.05}],
+        shear_rate=[0, 0.01, 0.1, 1],
+        dt=0.025,
+        output={"frame_every": 4},
+        t_end={"min": 20, "strain": 5, "tau_a": 20, "max": 300},
+    )
+    ab = cfg["scenes"]["abps"]
+    ab.update(phi=[0.1], cases=[{"B1": 0.1, "tau_r": 45.0}], shear_rate=[0, 1], dt=0.025)
+    ab.update(output={"frame_every": 4}, t_end={"min": 20, "strain": 5, "tau_r": 3, "max": 100})
+    runs = expand_runs(load_workflow_config(cfg))
+    got = {(r.scene, r.case.B2, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
+    # B2 = 0.2: tau_a = 5, 20 tau_a = 100; strain 5 needs 500 at 0.01 (capped), 50 at 0.1
+    assert got["shakers", 0.2, 0.0] == 100.0  # at rest strain drops out
+    assert got["shakers", 0.2, 0.01] == 300.0  # the cap decides
+    assert got["shakers", 0.2, 0.1] == 100.0
+    assert got["shakers", 0.2, 1.0] == 100.0
+    # B2 = -0.05: 20 tau_a = 400, capped at 300
+    assert got["shakers", -0.05, 1.0] == 300.0
+    # ABPs: B2 = 0 drops tau_a; 3 tau_r = 135 > max = 100
+    assert got["abps", 0.0, 0.0] == 100.0
+    assert got["abps", 0.0, 1.0] == 100.0
+    ab["t_end"] = {"min": 20, "strain": 5, "tau_r": 0.5, "max": 100}  # 22.5
+    ab["cases"] = [{"B1": 0.1, "tau_r": 45.0}, {"B1": 0.01, "tau_r": 15.0}]  # 22.5, 7.5
+    sh["t_end"] = {"min": 0.33, "max": 1.0}  # rounded up to a frame interval (0.1)
+    runs = expand_runs(load_workflow_config(cfg))
+    got = {(r.scene, r.case.tau_r, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
+    assert got["abps", 45.0, 0.0] == 22.5
+    assert got["abps", 15.0, 0.0] == 20.0  # min decides
+    assert got["abps", 15.0, 1.0] == 20.0
+    assert got["shakers", None, 0.0] == 0.4
+    # names do not carry the run length
+    names = {n for n in runs}
+    cfg["scenes"]["shakers"]["t_end"] = 7.0
+    assert set(expand_runs(load_workflow_config(cfg))) == names
 
 
 def test_scene_adaptive_settings_reach_every_run_and_are_checked():

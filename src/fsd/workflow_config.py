@@ -15,10 +15,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from .runs.config import Adaptive, ConfigError, validate
 
@@ -27,6 +37,7 @@ __all__ = [
     "WorkflowConfig",
     "Scene",
     "Case",
+    "RunLength",
     "Run",
     "SCENES",
     "FIGURES",
@@ -95,6 +106,61 @@ class Resources(_Strict):
     runtime: int = Field(60, ge=1, description="wall time per simulate job (minutes)")
 
 
+class RunLength(_Strict):
+    """A run length from the physics of each run (``t_end: {min: 20, strain: 5, ...}``).
+
+    For a run of shear rate γ̇, stresslet B2 and reorientation time τ_r::
+
+        t_end = min(max(min, strain/γ̇, tau_a·τ_a, tau_r·τ_r), max)
+
+    with τ_a = a/|B2| (a = 1; the active time of the shakers, as on the γ̇τ_a
+    axis of the figures) and τ_r the ABPs' reorientation time.  A term whose
+    time scale does not exist drops out: ``strain`` at γ̇ = 0 (rest runs:
+    no strain to accumulate, so ``min`` and the other terms decide), ``tau_a``
+    at B2 = 0 (ABPs, passive spheres), ``tau_r`` without a reorientation time
+    (shakers, passive).  The result is rounded up to a whole number of frame
+    intervals (``output.frame_every``·``dt``) so the last frame lands on
+    t_end, and never exceeds ``max`` (rounded down to a frame interval if
+    needed).  The resolved number is each run's ``t_end`` (run configuration
+    and trajectory attribute ``t_end``); run names do not depend on it.
+    """
+
+    min: float = Field(..., gt=0, allow_inf_nan=False, description="shortest run length")
+    strain: float | None = Field(
+        None, gt=0, allow_inf_nan=False, description="t_end >= strain / gamma-dot (sheared runs)"
+    )
+    tau_a: float | None = Field(
+        None, gt=0, allow_inf_nan=False, description="t_end >= tau_a * a/|B2| (B2 != 0)"
+    )
+    tau_r: float | None = Field(
+        None, gt=0, allow_inf_nan=False, description="t_end >= tau_r * reorientation time (ABPs)"
+    )
+    max: float = Field(..., gt=0, allow_inf_nan=False, description="cap on the run length")
+
+    @field_validator("max")
+    @classmethod
+    def _cap(cls, v, info: ValidationInfo):
+        lo = info.data.get("min")
+        if lo is not None and v < lo:
+            raise ValueError(f"max = {v} is below min = {lo}")
+        return v
+
+    def length(self, shear_rate: float, B2: float, tau_r: float | None) -> float:
+        """The unrounded run length of one run (see the class docstring)."""
+        t = self.min
+        if self.strain is not None and shear_rate > 0:
+            t = max(t, self.strain / shear_rate)
+        if self.tau_a is not None and B2 != 0:
+            t = max(t, self.tau_a / abs(B2))
+        if self.tau_r is not None and tau_r is not None:
+            t = max(t, self.tau_r * tau_r)
+        return min(t, self.max)
+
+
+def _t_end_kind(v) -> str:
+    return "rule" if isinstance(v, (dict, RunLength)) else "number"
+
+
 class Scene(_Strict):
     """A parameter study: the product phi × cases × shear_rate × seeds, one run each."""
 
@@ -111,7 +177,14 @@ class Scene(_Strict):
         None, description="seeds of the shear_rate = 0 runs (initial conditions); default seeds"
     )
     dt: float = Field(1e-3, gt=0, allow_inf_nan=False)
-    t_end: float = Field(10.0, gt=0, allow_inf_nan=False)
+    t_end: Annotated[
+        Annotated[float, Field(gt=0, allow_inf_nan=False), Tag("number")]
+        | Annotated[RunLength, Tag("rule")],
+        Discriminator(_t_end_kind),
+    ] = Field(
+        10.0,
+        description="end time: a number, or a rule {min, strain, tau_a, tau_r, max} (RunLength)",
+    )
     integrator: Literal["euler", "heun", "adaptive"] = "euler"
     adaptive: Adaptive | None = Field(
         None, description="step control of integrator: adaptive (run configuration defaults)"
@@ -192,7 +265,9 @@ class WorkflowConfig(_Strict):
 def _format_errors(err: ValidationError) -> str:
     lines = []
     for e in err.errors():
-        field = ".".join(str(p) for p in e["loc"]) or "(top level)"
+        # the tag of the t_end union ("number" or "rule") is not a key of the file
+        loc = [p for i, p in enumerate(e["loc"]) if not (i and e["loc"][i - 1] == "t_end")]
+        field = ".".join(str(p) for p in loc) or "(top level)"
         if e["type"] == "extra_forbidden":
             lines.append(f"unknown key '{field}'")
         else:
@@ -280,6 +355,19 @@ def _scene_runs(name: str, scene: Scene) -> list[Run]:
     return runs
 
 
+def resolve_t_end(run: Run, scene: Scene) -> float:
+    """The run length of one run: ``scene.t_end``, or its rule applied to the run."""
+    rule = scene.t_end
+    if not isinstance(rule, RunLength):
+        return float(rule)
+    unit = scene.output.frame_every * scene.dt  # the frame interval
+    t = rule.length(run.shear_rate, run.case.B2, run.case.tau_r)
+    k = math.ceil(t / unit - 1e-9)
+    if k * unit > rule.max * (1 + 1e-12):
+        k = max(1, math.floor(rule.max / unit + 1e-9))
+    return float(f"{k * unit:.12g}")
+
+
 def run_config(run: Run, scene: Scene) -> dict:
     """The run configuration (``fsd.runs.config`` keys) of one run."""
     c = run.case
@@ -293,7 +381,7 @@ def run_config(run: Run, scene: Scene) -> dict:
         "tolerance": float(scene.tolerance),
         "integrator": scene.integrator,
         "dt": float(scene.dt),
-        "t_end": float(scene.t_end),
+        "t_end": resolve_t_end(run, scene),
         "output": scene.output.model_dump(),
         "initial": {"orientations": scene.orientations},
         "seed": int(run.seed),
