@@ -104,3 +104,23 @@ def test_steady_start_takes_latest_series(rng):
     assert 1490 <= s.start <= 1600
     assert s.t0 == pytest.approx(t[s.start])
     assert s.settled
+
+
+def test_window_shorter_than_a_few_correlation_times_is_not_settled(rng):
+    """A fast stationary series is settled, with tau_int the AR(1) value
+    (1 + rho)/(2(1 - rho)) times the sample spacing; a slow oscillation (period
+    twice the run, which MSER alone cannot tell from a steady state) is not."""
+    dt = 0.025
+    t = np.arange(8000) * dt
+    s = steady_start(t, _ar1(rng, 0.8, t.size)[0])
+    assert s.settled and s.transient_over
+    assert s.tau_int == pytest.approx(0.5 * 1.8 / 0.2 * dt, rel=0.3)
+    assert s.window == pytest.approx(t[-1] - s.t0)
+    slow = np.sin(2 * np.pi * t / (2 * t[-1]) + 1.0) + 0.1 * rng.standard_normal(t.size)
+    s = steady_start(t, slow)
+    assert not s.settled
+    # a slow AR(1) (tau_int ~ 100 samples) over 1000 correlation times is settled
+    t_long = np.arange(100_000) * dt
+    s = steady_start(t_long, _ar1(rng, 0.99, t_long.size)[0])
+    assert s.settled, (s.window, s.tau_int)
+    assert s.tau_int == pytest.approx(0.5 * 1.99 / 0.01 * dt, rel=0.3)

@@ -9,7 +9,7 @@ import xarray as xr
 
 from fsd.analysis import tables
 from fsd.analysis.synthetic import brownian_shear_positions, trajectory_dataset
-from fsd.tensors import to_pairs
+from fsd.tensors import PAIR_COMPONENTS, to_pairs
 
 ETA = 1 / (6 * math.pi)
 L = np.array([12.0, 12.0, 12.0])
@@ -132,3 +132,27 @@ def test_average_seeds_uses_the_spread_across_seeds():
     assert out.loc[0, "eta_r_err"] == pytest.approx(np.sqrt(0.5) / 2)
     # a single seed is left as it was
     assert (out.loc[1, "pxpy"], out.loc[1, "pxpy_err"]) == (5.0, 0.2)
+
+
+def test_transient_run_is_marked_and_stationary_run_is_not(rng):
+    """settled and the figures' mark (fsd.analysis.figures._style.marked) from the series."""
+    from fsd.analysis.figures import _style as S
+
+    steady = tables.reduce_scalars(_run(rng, 0.1, 0.02, 0.5, 1.0), dynamics=False)
+    assert steady["settled"].all()
+    assert (steady["window"] > 5 * steady["tau_int"]).all()
+    # the same run whose Σ_xy relaxes on a time as long as the run (t = 100)
+    ds = _run(rng, 0.1, 0.02, 0.5, 1.0, seed=1)
+    t = ds["sample_time"].values
+    sh = ds["stress_hydro"].values.copy()
+    sh[:, PAIR_COMPONENTS.index("xy")] += 0.05 * np.exp(-t / 60.0)
+    ds["stress_hydro"] = (ds["stress_hydro"].dims, sh)
+    transient = tables.reduce_scalars(ds, dynamics=False)
+    assert not transient["settled"].any()
+    wide = tables.wide_table(pd.concat([steady, transient], ignore_index=True))
+    assert {"window", "tau_int", "settled"} <= set(wide.columns)
+    assert list(S.marked(wide.sort_values("settled"))) == [True, False]
+    # a failed run (status column of the run tables) is marked too, a missing column is not
+    st = wide.assign(settled=True, status=["complete", "failed: overlap"])
+    assert list(S.marked(st)) == [False, True]
+    assert list(S.marked(wide.drop(columns=["settled"]))) == [False, False]

@@ -22,15 +22,18 @@ n / (2 τ_int).
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
 from scipy import stats
 
 __all__ = [
+    "MIN_WINDOW_TAUS",
     "BlockAverage",
     "SteadyState",
     "mser_truncation",
+    "window_drift",
     "block_average",
     "integrated_autocorrelation_time",
     "steady_start",
@@ -59,13 +62,35 @@ class BlockAverage:
         return asdict(self)
 
 
+#: A steady window must span at least this many integrated correlation times
+#: (of its slowest series) for the run to count as settled: with fewer, the
+#: window holds too few independent samples for its mean.
+MIN_WINDOW_TAUS = 5.0
+#: The quarters of a steady window must agree within their errors (χ² test at
+#: this level, :func:`window_drift`).  τ_int estimated from a window shorter
+#: than the true correlation time comes out far too small (Sokal's window
+#: bounds it by n/5), so the τ criterion alone passes a slow drift such as the
+#: orientation memory of ~100 time units at N = 128 in a run of t = 20.
+DRIFT_ALPHA = 1e-3
+
+
 @dataclass(frozen=True)
 class SteadyState:
-    """Start of the steady window: index ``start`` of the series, time ``t0``."""
+    """Start of the steady window: index ``start`` of the series, time ``t0``.
+
+    ``settled``: MSER found the end of the transient (``transient_over``),
+    the window, of length ``window`` (time units), spans at least
+    :data:`MIN_WINDOW_TAUS` integrated correlation times ``tau_int`` (time
+    units; the largest over the series, measured in the window), and no
+    series drifts across the window (:func:`window_drift`).
+    """
 
     start: int
     t0: float
     settled: bool
+    window: float = math.nan
+    tau_int: float = math.nan
+    transient_over: bool = True
 
 
 def mser_truncation(x, batch: int = 5) -> tuple[int, bool]:
@@ -179,16 +204,48 @@ def integrated_autocorrelation_time(x, c: float = 5.0) -> float:
     return float(tau[hit[0]] if hit.size else tau[-1])
 
 
-def steady_start(times, *series, batch: int = 5) -> SteadyState:
+def window_drift(x, parts: int = 4, alpha: float = DRIFT_ALPHA) -> bool:
+    """Whether the means of ``parts`` consecutive pieces of ``x`` disagree (a drift).
+
+    Each piece's mean has the variance 2 τ_int var/n of its own samples; the
+    weighted spread of the means is compared with the χ² quantile with
+    ``parts`` − 1 degrees of freedom at 1 − ``alpha``.  Measured through
+    :func:`steady_start` on AR(1) series of 2000 and 8000 samples (40 each,
+    2026-12-17, α = 1e-3): a series 1-2 correlation times long is found not
+    settled in 65-78 % of cases, 5 in 53-63 %, 10 in 43-45 %, 20 in 18-20 %,
+    50-100 in 0-15 %, 1000 in none.  A test on one window cannot do much
+    better (τ_int of a window shorter than the correlation time is
+    underestimated); the spread across seeds is the check that sees the rest.
+    """
+    x = np.asarray(x, dtype=np.float64).ravel()
+    if x.size < 8 * parts:
+        return True  # too short to tell: not stationary as far as we know
+    pieces = np.array_split(x, parts)
+    m = np.array([p.mean() for p in pieces])
+    v = np.array([2.0 * integrated_autocorrelation_time(p) * p.var() / p.size for p in pieces])
+    if np.all(v <= 0):
+        return bool(np.ptp(m) > 1e-12 * max(np.max(np.abs(m)), 1e-300))
+    v = np.maximum(v, 1e-300)
+    w = 1.0 / v
+    mu = float(np.sum(w * m) / np.sum(w))
+    chi2 = float(np.sum(w * (m - mu) ** 2))
+    return chi2 > float(stats.chi2.ppf(1.0 - alpha, parts - 1))
+
+
+def steady_start(times, *series, batch: int = 5, min_taus: float = MIN_WINDOW_TAUS) -> SteadyState:
     """Common start of the steady window of one or more series on ``times``.
 
     Each series gets its own MSER-``batch`` truncation; the latest one is used
-    for all, and the run counts as settled only if every series settled.
+    for all.  The run counts as settled only if every series' transient ended
+    and the common window spans at least ``min_taus`` integrated correlation
+    times of every series (:func:`integrated_autocorrelation_time` on the
+    window, times the mean sample spacing).
     """
     times = np.asarray(times, dtype=np.float64).ravel()
     if not series:
         raise ValueError("steady_start: give at least one series")
-    start, settled = 0, True
+    start, over = 0, True
+    cols = []
     for s in series:
         s = np.asarray(s, dtype=np.float64)
         if s.shape[0] != times.size:
@@ -197,8 +254,26 @@ def steady_start(times, *series, batch: int = 5) -> SteadyState:
         for col in s.T:
             d, ok = mser_truncation(col, batch=batch)
             start = max(start, d)
-            settled = settled and ok
-    return SteadyState(start=int(start), t0=float(times[start]), settled=bool(settled))
+            over = over and ok
+            cols.append(col)
+    n = times.size - start
+    window = float(times[-1] - times[start]) if n > 1 else 0.0
+    spacing = window / (n - 1) if n > 1 else math.nan
+    tau, drift = 0.0, False
+    for col in cols:
+        w = col[start:]
+        w = w[np.isfinite(w)]
+        tau = max(tau, integrated_autocorrelation_time(w) * spacing if w.size > 1 else math.inf)
+        drift = drift or window_drift(w)
+    long_enough = n > 1 and window >= min_taus * tau and not drift
+    return SteadyState(
+        start=int(start),
+        t0=float(times[start]),
+        settled=bool(over and long_enough),
+        window=window,
+        tau_int=float(tau),
+        transient_over=bool(over),
+    )
 
 
 def steady_mask(times, t0: float) -> np.ndarray:

@@ -1,8 +1,13 @@
 """Tidy tables: one small table per reduction of one run, and merges for the figures.
 
 Scalar table (one row per observable): the run parameters (``RUN_KEYS``),
-``quantity``, ``value``, ``stderr``, ``n_eff``, and the steady window ``t0``
-and ``settled``.  Curve tables (g(r), P(p), …) are long tables with their
+``quantity``, ``value``, ``stderr``, ``n_eff``, and the steady window: its
+start ``t0``, its length ``window`` and the integrated correlation time
+``tau_int`` of its slowest series (time units), and ``settled``: the
+transient ended (MSER) and the window spans at least
+:data:`.steady.MIN_WINDOW_TAUS` correlation times (:func:`.steady.steady_start`).
+A run that is not ``settled`` is "not at steady state"; the figures draw it
+hollow (:func:`.figures._style.marked`).  Curve tables (g(r), P(p), …) are long tables with their
 coordinates as columns plus the run parameters.  Both are written as CSV.
 
 After merging the scalar tables of many runs, :func:`wide_table` gives one row
@@ -23,6 +28,7 @@ from . import _common as C
 from .dynamics import diffusivities
 from .orientation import orientation_distribution, orientation_observables
 from .rheology import dissipation_series, rest_dissipation, stress_observables
+from .steady import MIN_WINDOW_TAUS
 from .structure import structure_observables
 from .theory import abp_swim_diffusivity, peclet_prime
 
@@ -43,6 +49,8 @@ __all__ = [
 #: Columns that identify a run in every table.
 RUN_KEYS = ("N", "phi", "B1", "B2", "shear_rate", "tau_r", "seed", "model")
 _MATCH = ("N", "phi", "B1", "B2", "tau_r", "model")
+#: Columns of the steady window in every scalar table (one value per run).
+_STEADY = ("t0", "window", "tau_int", "settled")
 
 
 def run_parameters(ds) -> dict:
@@ -75,11 +83,13 @@ def reduce_scalars(
     For ABPs the table also holds D0 = U_s²τ_r/3 (as ``D0_swim``), Pe and Pe′.
     """
     state = C.run_steady_state(ds)
+    window, tau = state.window, state.tau_int
     if t0 is None:
         t0 = state.t0
         settled = state.settled
-    else:
-        settled = bool(t0 >= state.t0)
+    else:  # a window given by hand: settled if it starts after the transient and is long enough
+        window = float(C.sample_times(ds)[-1] - t0)
+        settled = bool(state.transient_over and t0 >= state.t0 and window >= MIN_WINDOW_TAUS * tau)
     params = run_parameters(ds)
     rows = {}
     rows.update(stress_observables(ds, t0))
@@ -113,8 +123,10 @@ def reduce_scalars(
     for k, v in params.items():
         df[k] = v
     df["t0"] = float(t0)
+    df["window"] = float(window)
+    df["tau_int"] = float(tau)
     df["settled"] = bool(settled)
-    return df[list(params) + ["quantity", "value", "stderr", "n_eff", "t0", "settled"]]
+    return df[list(params) + ["quantity", "value", "stderr", "n_eff"] + list(_STEADY)]
 
 
 def reduce_curves(
@@ -217,7 +229,8 @@ def wide_table(df: pd.DataFrame) -> pd.DataFrame:
     val = df.assign(_run=idx).pivot_table(index="_run", columns="quantity", values="value")
     err = df.assign(_run=idx).pivot_table(index="_run", columns="quantity", values="stderr")
     err.columns = [f"{c}_err" for c in err.columns]
-    first = df.assign(_run=idx).groupby("_run")[keys + ["t0", "settled"]].first()
+    steady = [c for c in _STEADY if c in df.columns]
+    first = df.assign(_run=idx).groupby("_run")[keys + steady].first()
     return pd.concat([first, val, err], axis=1).reset_index(drop=True)
 
 
@@ -286,7 +299,8 @@ def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
     error is the larger of the standard error across seeds (which sees the
     spread of initial conditions that one run's time blocks cannot) and the
     time-block errors combined as for a mean of independent runs,
-    sqrt(Σ σ²)/n.  With one seed the row is unchanged.  A column ``seeds`` gives
+    sqrt(Σ σ²)/n.  ``settled`` holds only if it holds for every seed.  With one
+    seed the row is unchanged.  A column ``seeds`` gives
     the number of runs averaged; ``seed`` is the smallest of them.
     """
     if wide.empty or "seed" not in wide.columns:
@@ -300,6 +314,8 @@ def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
         row = g.iloc[0].copy()
         row["seed"] = g["seed"].min()
         row["seeds"] = len(g)
+        if "settled" in g.columns:  # a point is at steady state only if every seed is
+            row["settled"] = bool(g["settled"].astype(str).str.lower().eq("true").all())
         if len(g) > 1:
             for q in quantities:
                 v = g[q].to_numpy(dtype=float)

@@ -29,7 +29,7 @@ def fig_Pe_edi(scalars, pdf=None, png=None):
         ins = a.inset_axes([0.12, 0.55, 0.38, 0.4])
         for q, lab, c in (("Phi_ext_over_Phi0", "ext", "C0"), ("Phi_int_over_Phi0", "int", "C3")):
             v, e = G.col(g, q)
-            S.errorbar(ins, x, v, e, color=c, marker="o", ms=2, label=lab)
+            S.errorbar(ins, x, v, e, marked=S.marked(g), color=c, marker="o", ms=2, label=lab)
         G.log_if_positive(ins, x)
         ins.tick_params(labelsize=5)
         S.legend(ins, fontsize=5, loc="upper left")

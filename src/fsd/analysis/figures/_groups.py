@@ -81,7 +81,7 @@ def shaker_key(ax, df, **kw):
         handles.append(
             Line2D([], [], color="0.4", marker="o", ls="none", ms=ms, label=rf"$|B_2|={m:g}$")
         )
-    return ax.legend(handles=handles, **({"loc": "best", "ncol": 2} | kw))
+    return S.legend(ax, handles=handles, **({"loc": "best", "ncol": 2} | kw))
 
 
 def by_ell(df):
@@ -121,7 +121,7 @@ def shaker_families(ax, df, quantity, legend=True, **kw):
     kw = {alias.get(k, k): v for k, v in kw.items()}
     for _phi, _b2, g, style, _lab in by_phi_b2(sh):
         v, e = col(g, quantity)
-        S.errorbar(ax, g["_x"], v, e, **(style | kw))
+        S.errorbar(ax, g["_x"], v, e, marked=S.marked(g), **(style | kw))
     log_if_positive(ax, sh["_x"].to_numpy())
     ax.set_xlabel(label)
     if legend:
@@ -137,7 +137,7 @@ def abp_families(ax, df, quantity, legend=True, **kw):
         return
     for _ell, g, style, lab in by_ell(ab):
         v, e = col(g, quantity)
-        S.errorbar(ax, g["Pe"], v, e, label=lab, **style, **kw)
+        S.errorbar(ax, g["Pe"], v, e, marked=S.marked(g), label=lab, **style, **kw)
     log_if_positive(ax, ab["Pe"].to_numpy())
     ax.set_xlabel(r"Pe $= \dot\gamma a^2/D_0$, $D_0 = U_s^2\tau_r/3$")
     if legend:

@@ -13,13 +13,15 @@ def fig_eta_N(scalars, pdf=None, png=None):
     fig, ax = S.figure(1, 1, size=(3.4, 2.6))
     d = df[df["shear_rate"] > 0] if len(df) else df
     for (b1, b2, tr), g in d.groupby(["B1", "B2", "tau_r"], dropna=False):
-        g = g.groupby("N").agg(v=("eta_r", "mean"), e=("eta_r_err", "mean")).reset_index()
+        mk = S.any_marked(g, "N")
+        g = g.groupby("N").agg(v=("eta_r", "mean"), e=("eta_r_err", "mean"))
+        mk, g = mk.reindex(g.index).to_numpy(), g.reset_index()
         if b1 != 0:
             lab, style = rf"ABPs, $\ell_{{p,0}}/a={2 / 3 * b1 * tr:.3g}$", {"marker": "^"}
         else:
             lab = rf"{'pullers' if b2 > 0 else 'pushers'} $B_2={b2:g}$"
             style = S.shaker_style(b2)
-        S.errorbar(ax, g["N"], g["v"], g["e"], label=lab, **style)
+        S.errorbar(ax, g["N"], g["v"], g["e"], marked=mk, label=lab, **style)
     if len(d):
         ax.set_xscale("log", base=2)
         ax.set_title(rf"$\phi={d['phi'].iloc[0]:g}$, $\dot\gamma={d['shear_rate'].iloc[0]:g}$")

@@ -40,7 +40,9 @@ def fig_phi_edi0(scalars, samples, frames, pdf=None, png=None):
         t = pd.DataFrame({"phi": g["phi"], "v": v, "e2": e**2})
         m = t.groupby("phi").agg(v=("v", "mean"), e2=("e2", "sum"), n=("v", "size"))
         err = np.sqrt(m["e2"]) / m["n"]
-        S.errorbar(b, m.index, m["v"], err, label=rf"$B_2={b2:g}$", **S.shaker_style(b2), color="k")
+        mk = S.any_marked(g, "phi").reindex(m.index).to_numpy()
+        lab = rf"$B_2={b2:g}$"
+        S.errorbar(b, m.index, m["v"], err, marked=mk, label=lab, **S.shaker_style(b2), color="k")
     b.axhline(1.0, color="0.5", lw=0.5, ls=":")
     b.set_xlabel(r"$\phi$")
     b.set_ylabel(r"$\Phi_0/\Phi_\mathrm{iso}$")

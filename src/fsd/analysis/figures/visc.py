@@ -31,7 +31,10 @@ def fig_visc(scalars, pdf=None, png=None):
     phi_m = None
     if len(pas):
         m = pas.groupby("phi").agg(v=("eta_r", "mean"), e=("eta_r_err", "mean"))
-        S.errorbar(b, m.index, m["v"], m["e"], color="k", marker="D", ls="none", label="passive")
+        mk = S.any_marked(pas, "phi").reindex(m.index).to_numpy()
+        S.errorbar(
+            b, m.index, m["v"], m["e"], marked=mk, color="k", marker="D", ls="none", label="passive"
+        )
         try:
             sig = m["e"].to_numpy() if np.all(m["e"].to_numpy() > 0) else None
             est, _ = fit_phi_m(m.index.to_numpy(), m["v"].to_numpy(), sig)
@@ -62,7 +65,8 @@ def fig_visc(scalars, pdf=None, png=None):
                 if not rows:
                     continue
                 pts = np.array([[r["phi"], r["eta_r"], r.get("eta_r_err", 0.0)] for r in rows])
-                pts = pts[np.argsort(pts[:, 0])]
+                order = np.argsort(pts[:, 0])
+                pts, mk = pts[order], S.marked(rows)[order]
                 color = "C3" if sign > 0 else "C0"
                 face = color if target == 1.0 else "white"
                 S.errorbar(
@@ -70,6 +74,7 @@ def fig_visc(scalars, pdf=None, png=None):
                     pts[:, 0],
                     pts[:, 1],
                     pts[:, 2],
+                    marked=mk,
                     color=color,
                     marker=marker,
                     markerfacecolor=face,

@@ -35,7 +35,8 @@ def fig_visc_phi10(scalars, pdf=None, png=None):
             v, e = G.col(g, "eta_r")
             kind = "pullers" if b2 > 0 else "pushers"
             lab = rf"{kind} $B_2={b2:g}$" + ("" if is_pe else r" (x: $\dot\gamma\tau_a$)")
-            S.errorbar(a, g["_x"], v, e, color="k", **S.shaker_style(b2), label=lab)
+            mk = S.marked(g)
+            S.errorbar(a, g["_x"], v, e, marked=mk, color="k", **S.shaker_style(b2), label=lab)
     pe = np.logspace(-2, 4, 200)  # Pe' = 2 gd tau_r = (2/3)(l_p/a)^2 Pe (paper eq:Takatori)
     if phi is not None:
         a.plot(
@@ -58,7 +59,7 @@ def fig_visc_phi10(scalars, pdf=None, png=None):
         ab = ab.assign(_r=ab["D_xy"] / ab["D0_swim"], _re=ab["D_xy_err"] / ab["D0_swim"])
         keep = ab[np.abs(ab["_re"]) <= np.abs(ab["_r"])]
         for _ell, g, style, lab in G.by_ell(keep):
-            S.errorbar(b, g["Pe"], g["_r"], g["_re"], label=lab, **style)
+            S.errorbar(b, g["Pe"], g["_r"], g["_re"], marked=S.marked(g), label=lab, **style)
         b.axhline(0.0, color="0.5", lw=0.5, ls=":")
         b.set_xscale("log")
         S.legend(b, loc="best")
@@ -73,6 +74,7 @@ def fig_visc_phi10(scalars, pdf=None, png=None):
                 g["Pe"],
                 [e.value for e in est],
                 [e.stderr for e in est],
+                marked=S.marked(g),
                 ls="none",
                 ms=2,
                 **style,
