@@ -3,6 +3,7 @@
 #   snakemake -j2                                  # every figure, config/config.yaml
 #   snakemake -j2 fig_visc                         # one figure
 #   snakemake -j2 --configfile config/ci.yaml      # tiny, for CI
+#   snakemake cost --configfile config/paper.yaml  # expected CPU hours, per scene
 #
 # The configuration is validated (src/fsd/workflow_config.py) before any job
 # is built; an invalid value stops the workflow with a message naming it.
@@ -13,6 +14,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/reduce.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/bench.smk"
+include: "workflow/rules/cost.smk"
 
 
 rule all:

@@ -198,7 +198,7 @@ def test_t_end_rule_gives_the_documented_lengths():
     runs = expand_runs(load_workflow_config(cfg))
     got = {(r.scene, r.case.B2, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
     # B2 = 0.2: tau_a = 5, 20 tau_a = 100; strain 5 needs 500 at 0.01 (capped), 50 at 0.1
-    assert got["shakers", 0.2, 0.0] == 100.0  # at rest strain drops out
+    assert got["shakers", 0.2, 0.0] == 300.0  # at rest strain/gamma-dot -> the cap
     assert got["shakers", 0.2, 0.01] == 300.0  # the cap decides
     assert got["shakers", 0.2, 0.1] == 100.0
     assert got["shakers", 0.2, 1.0] == 100.0
@@ -207,7 +207,7 @@ def test_t_end_rule_gives_the_documented_lengths():
     # ABPs: B2 = 0 drops tau_a; 3 tau_r = 135 > max = 100
     assert got["abps", 0.0, 0.0] == 100.0
     assert got["abps", 0.0, 1.0] == 100.0
-    ab["t_end"] = {"min": 20, "strain": 5, "tau_r": 0.5, "max": 100}  # 22.5
+    ab["t_end"] = {"min": 20, "tau_r": 0.5, "max": 100}  # 22.5
     ab["cases"] = [{"B1": 0.1, "tau_r": 45.0}, {"B1": 0.01, "tau_r": 15.0}]  # 22.5, 7.5
     sh["t_end"] = {"min": 0.33, "max": 1.0}  # rounded up to a frame interval (0.1)
     runs = expand_runs(load_workflow_config(cfg))
@@ -215,6 +215,10 @@ def test_t_end_rule_gives_the_documented_lengths():
     assert got["abps", 45.0, 0.0] == 22.5
     assert got["abps", 15.0, 0.0] == 20.0  # min decides
     assert got["abps", 15.0, 1.0] == 20.0
+    ab["t_end"] = {"min": 20, "strain": 30, "max": 100}
+    runs = expand_runs(load_workflow_config(cfg))
+    got = {(r.scene, r.case.tau_r, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
+    assert got["abps", 45.0, 1.0] == 30.0 and got["abps", 45.0, 0.0] == 100.0
     assert got["shakers", None, 0.0] == 0.4
     # names do not carry the run length
     names = {n for n in runs}

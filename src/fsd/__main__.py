@@ -1,4 +1,4 @@
-"""Command line: ``python -m fsd run CONFIG.yaml [--out PATH] [--resume]``."""
+"""Command line: ``python -m fsd run CONFIG.yaml [--out PATH] [--resume]``, ``python -m fsd cost WORKFLOW.yaml``."""
 
 from __future__ import annotations
 
@@ -20,6 +20,9 @@ def _parser() -> argparse.ArgumentParser:
     bar.add_argument("--no-progress", dest="progress", action="store_false")
     c = sub.add_parser("check", help="validate a configuration and print it in full")
     c.add_argument("config")
+    k = sub.add_parser("cost", help="expected CPU hours of a workflow configuration (YAML)")
+    k.add_argument("config", help="workflow configuration, e.g. config/paper.yaml")
+    k.add_argument("--cores", type=int, default=2, help="cores of the machine (default 2)")
     return ap
 
 
@@ -28,6 +31,16 @@ def main(argv=None) -> int:
     from .runs.config import ConfigError, dump_config, load_config
     from .runs.driver import RunError, run
 
+    if args.command == "cost":
+        from .cost import cost_report
+        from .workflow_config import WorkflowConfigError, load_workflow_config
+
+        try:
+            print(cost_report(load_workflow_config(args.config), cores=args.cores))
+        except WorkflowConfigError as err:
+            print(f"fsd: {err}", file=sys.stderr)
+            return 2
+        return 0
     try:
         if args.command == "check":
             print(dump_config(load_config(args.config)), end="")

@@ -40,6 +40,7 @@ __all__ = [
     "RunLength",
     "Run",
     "SCENES",
+    "OPTIONAL_SCENES",
     "FIGURES",
     "CURVES",
     "load_workflow_config",
@@ -50,7 +51,13 @@ __all__ = [
 ]
 
 #: Scene names the figures know about.
-SCENES = ("shakers", "shakers_rest", "abps", "passive", "size")
+SCENES = ("shakers", "shakers_rest", "abps", "passive", "size", "decider")
+
+#: Scenes a figure reads if they are configured, but does not need: extra
+#: volume fractions at rest, and the long runs that decide the low-Pe claim
+#: (pullers against pushers at φ = 0.4, Pe ≈ 3: ⟨p_x p_y⟩ and η_r), which are
+#: drawn with the shaker families.
+OPTIONAL_SCENES = ("shakers_rest", "decider")
 
 #: Curve tables of :func:`fsd.analysis.tables.reduce_curves`.
 CURVES = ("rdf", "contact_mu", "shear_plane", "contact_directions", "orientation")
@@ -60,10 +67,10 @@ FIGURES: dict[str, tuple[str, ...]] = {
     "fig_snaps": ("shakers",),
     "fig_phi_edi0": ("shakers", "shakers_rest"),
     "fig_Pe_edi": ("shakers",),
-    "fig_visc": ("shakers", "passive"),
+    "fig_visc": ("shakers", "passive", "decider"),
     "fig_visc_phi10": ("shakers", "abps"),
     "fig_nsd": ("shakers", "abps"),
-    "fig_pxpy": ("shakers",),
+    "fig_pxpy": ("shakers", "decider"),
     "fig_ori": ("shakers", "abps"),
     "fig_map_ori": ("shakers",),
     "fig_gr": ("shakers", "abps"),
@@ -103,7 +110,12 @@ class Repulsion(_Strict):
 
 class Resources(_Strict):
     mem_mb: int = Field(2000, ge=100, description="memory per simulate job (MB)")
-    runtime: int = Field(60, ge=1, description="wall time per simulate job (minutes)")
+    runtime: int | None = Field(
+        None,
+        ge=1,
+        description="wall time per simulate job (minutes); null: from the measured cost table, "
+        "2x the estimate + 5 (fsd.cost.runtime_minutes)",
+    )
 
 
 class RunLength(_Strict):
@@ -114,11 +126,13 @@ class RunLength(_Strict):
         t_end = min(max(min, strain/γ̇, tau_a·τ_a, tau_r·τ_r), max)
 
     with τ_a = a/|B2| (a = 1; the active time of the shakers, as on the γ̇τ_a
-    axis of the figures) and τ_r the ABPs' reorientation time.  A term whose
-    time scale does not exist drops out: ``strain`` at γ̇ = 0 (rest runs:
-    no strain to accumulate, so ``min`` and the other terms decide), ``tau_a``
-    at B2 = 0 (ABPs, passive spheres), ``tau_r`` without a reorientation time
-    (shakers, passive).  The result is rounded up to a whole number of frame
+    axis of the figures) and τ_r the ABPs' reorientation time.  At γ̇ = 0
+    ``strain`` gives its limit γ̇ → 0, i.e. the cap: a rest run is the
+    reference of every sheared run of its scene (Φ_0, Π_0, D0) and must be
+    at least as long as the slowest of them; D0 in particular needs the
+    diffusive regime, hundreds of time units at φ = 0.4.  A term whose time
+    scale does not exist drops out: ``tau_a`` at B2 = 0 (ABPs, passive
+    spheres), ``tau_r`` without a reorientation time (shakers, passive).  The result is rounded up to a whole number of frame
     intervals (``output.frame_every``·``dt``) so the last frame lands on
     t_end, and never exceeds ``max`` (rounded down to a frame interval if
     needed).  The resolved number is each run's ``t_end`` (run configuration
@@ -127,7 +141,10 @@ class RunLength(_Strict):
 
     min: float = Field(..., gt=0, allow_inf_nan=False, description="shortest run length")
     strain: float | None = Field(
-        None, gt=0, allow_inf_nan=False, description="t_end >= strain / gamma-dot (sheared runs)"
+        None,
+        gt=0,
+        allow_inf_nan=False,
+        description="t_end >= strain / gamma-dot (at gamma-dot = 0: the cap max)",
     )
     tau_a: float | None = Field(
         None, gt=0, allow_inf_nan=False, description="t_end >= tau_a * a/|B2| (B2 != 0)"
@@ -148,8 +165,8 @@ class RunLength(_Strict):
     def length(self, shear_rate: float, B2: float, tau_r: float | None) -> float:
         """The unrounded run length of one run (see the class docstring)."""
         t = self.min
-        if self.strain is not None and shear_rate > 0:
-            t = max(t, self.strain / shear_rate)
+        if self.strain is not None:
+            t = max(t, self.strain / shear_rate if shear_rate > 0 else math.inf)
         if self.tau_a is not None and B2 != 0:
             t = max(t, self.tau_a / abs(B2))
         if self.tau_r is not None and tau_r is not None:
@@ -222,6 +239,7 @@ class Scenes(_Strict):
     abps: Scene | None = None
     passive: Scene | None = None
     size: Scene | None = None
+    decider: Scene | None = None
 
 
 class Reduce(_Strict):
@@ -255,8 +273,8 @@ class WorkflowConfig(_Strict):
             if fig not in FIGURES:
                 raise ValueError(f"unknown figure {fig!r} (known: {', '.join(FIGURES)})")
             for scene in FIGURES[fig]:
-                if scene == "shakers_rest":
-                    continue  # optional: extra volume fractions at rest
+                if scene in OPTIONAL_SCENES:
+                    continue
                 if getattr(self.scenes, scene) is None:
                     raise ValueError(f"figure {fig} needs scene {scene!r}, which is not configured")
         return self

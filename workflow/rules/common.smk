@@ -5,6 +5,7 @@ import yaml
 
 import fsd
 from fsd.analysis.figures import module_file
+from fsd.cost import cost_report, runtime_minutes
 from fsd.workflow_config import (
     CURVES,
     FIGURES,
@@ -46,11 +47,18 @@ def scene_of(name):
 
 
 def run_setting(wildcards, key):
-    """A scene setting (threads, mem_mb, runtime) of the run named by the wildcards."""
-    scene = scene_of(f"{wildcards.scene}/{wildcards.point}")
+    """A scene setting (threads, mem_mb, runtime) of the run named by the wildcards.
+
+    A runtime not given in the scene comes from the measured cost table
+    (fsd.cost.runtime_minutes: twice the estimate plus 5 minutes)."""
+    name = f"{wildcards.scene}/{wildcards.point}"
+    scene = scene_of(name)
     if key == "threads":
         return scene.threads
-    return getattr(scene.resources, key)
+    value = getattr(scene.resources, key)
+    if key == "runtime" and value is None:
+        return runtime_minutes(*RUNS[name], scene.threads)
+    return value
 
 
 def fig_tables(fig, kind, pattern):

@@ -1,0 +1,12 @@
+# Expected cost of the configuration (fsd.cost, the measured table in
+# src/fsd/data/cost/): not part of `all`.
+#
+#   snakemake cost                                   # config/config.yaml
+#   snakemake cost --configfile config/paper.yaml
+
+
+rule cost:
+    """Print the expected CPU hours of every scene of the configuration and in total."""
+    localrule: True
+    run:
+        print(cost_report(CFG, cores=workflow.cores if workflow.cores else 1))
