@@ -33,9 +33,6 @@
 #   adaptive setting stayed stable and within two standard errors in every
 #   sheared case, at 81 (gamma-dot = 1) to 149 (gamma-dot = 3) solves per
 #   unit time, 6.7-12.4x fewer than euler at 0.001.
-# Run lengths are set by the 3-hour budget: t_end = 20 is 4 tau_a for B2 = 0.2
-# shakers (1 tau_a for B2 = 0.05, whose points are the least converged), 60 is
-# 0.4-4 tau_r for the ABPs.
 #
 # Initial orientations and seeds (measured 2026-12-15, N = 128, phi = 0.2,
 # B2 = +-0.2, t_end = 20-200):
@@ -61,27 +58,66 @@
 #   up to t = 50 at gamma-dot = 0.001-0.03; later the two decorrelate.  So the
 #   sign of <p_x p_y> at 1 < Pe < 10 (paper fig:pxpy) is NOT resolved at this
 #   scale: a +-0.003 error at N = 128 needs about 2 x 100 x (0.023/0.003)^2 =
-#   12,000 time units per point (about 5 CPU-hours).  gamma-dot = 0.001 and
-#   0.003 put points at Pe ~ 1-4 for B2 = +-0.2 (D0 ~ 8e-4).
-description: "default, reduced scale: N = 128 (size scene 128-512), fsd, adaptive heun dt <= 0.025, balanced orientations"
+#   12,000 time units per point (about 5 CPU-hours).
+#
+# Plan (2026-12-17): where the 3 hours go.  Costs from `snakemake cost`
+# (src/fsd/data/cost/, CPU seconds per unit time measured 2026-12-17: 1.2-1.5
+# at N = 128, 1.4-3.3x that at gamma-dot = 3, plus 3.3 s per job start); the
+# table overestimates a quiet machine by up to 1.5x (its README).  This
+# configuration: 4.5 CPU-hours of simulation by the table, 2.3 h on 2 cores,
+# plus about 0.4 h of reductions and figures.
+# What this scale cannot decide, and was cut:
+# - shear rates 0.001, 0.003 and 0.01 of the shakers.  D0 at phi = 0.4 is at
+#   least 5e-3 (MSD of a t = 600 rest run; the t <= 20 runs gave 8e-4), so
+#   they sit at Pe ~ 0.2-2, where the orientation memory is ~100 time units:
+#   a t = 20 run is a transient from its initial state (sheared minus rest of
+#   the same seed < 0.003 in <p_x p_y> up to t = 50), and the eq:visc_sq part
+#   of eta_r, (3|B2|/gamma-dot) phi <p_x p_y>, carries the +-0.02 wander of
+#   <p_x p_y> as +-4.8, +-1.6 and +-0.5 at phi = 0.4.
+# - B2 = +-0.05: tau_a = 20 = the old t_end, a quarter of the signal at the
+#   same noise.
+# - the size scene is N = 128, 256 for pullers and pushers only (no ABPs):
+#   at gamma-dot = 1e-3 and t = 20 its eta_r carries +-1.2 at phi = 0.1
+#   (600 phi x 0.02); fig:eta-N is drawn, it decides nothing at this scale.
+# What it decides, and where the time went:
+# - the sheared shakers at gamma-dot = 0.1-3 (Pe ~ 20-600 with D0 ~ 5e-3),
+#   t_end from the rule {min: 20, strain: 4, max: 40} (40 at gamma-dot = 0.1,
+#   20 above; rest runs get the cap, 40): N1, N2 < 0 and eta_r -> passive at
+#   high Pe, Phi/Phi_0, two seeds per point;
+# - the decider (scene `decider`): pullers against pushers at phi = 0.4,
+#   B2 = +-0.2, gamma-dot = 0.015 (Pe ~ 3 with D0 ~ 5e-3), four seeds of
+#   t_end = 400 (4 orientation memories), 1.8 CPU-hours.  Expected error of
+#   <p_x p_y> per case about 0.023 sqrt(2 x 100/300)/sqrt(4) = 0.009 (steady
+#   window ~300 per seed), of the puller-minus-pusher difference 0.013, of
+#   the eq:visc_sq part of eta_r 16 x that = 0.2.  The paper's KD exponents
+#   at Pe ~ 1 (alpha = 3.3 pullers, 3.7 pushers, phi_m = 0.66: eta_r = 7.6
+#   and 9.7 against 4.65 passive) read through eq:visc_sq give
+#   <p_x p_y> = +0.06 and -0.11 at gamma-dot = 0.005, 3x that at 0.015 if
+#   the excess held: a difference of 0.17 or more, >= 10 sigma here.  Its
+#   points are drawn with the shaker families in fig:pxpy and fig:visc.
+#   Their Pe in the tables uses the D0 of the t = 20 rest runs (too small,
+#   so Pe ~ 19 there): the D0 of long rest runs is not part of this config.
+# - the ABPs (t_end = 60, 0.4-4 tau_r), passive spheres (KD phi_m) and the
+#   rest states (Phi_0 against phi, fig:phi-edi0) as before.
+description: "default, reduced scale: N = 128 (size scene 128-256), fsd, adaptive heun dt <= 0.025, balanced orientations, the phi = 0.4 decider"
 reduce: {groups: 8}
 scenes:
   shakers:
-    description: "tab:shakers, reduced: 4 phi, B2 = +-0.05 and +-0.2, 8 shear rates, 2 seeds"
+    description: "tab:shakers, reduced: 4 phi, B2 = +-0.2, 5 shear rates (Pe >~ 20), 2 seeds"
     model: fsd
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
     N: [128]
     phi: [0.1, 0.2, 0.3, 0.4]
-    cases: [{B2: 0.05}, {B2: -0.05}, {B2: 0.2}, {B2: -0.2}]
-    shear_rate: [0, 0.001, 0.003, 0.01, 0.1, 0.3, 1, 3]
+    cases: [{B2: 0.2}, {B2: -0.2}]
+    shear_rate: [0, 0.1, 0.3, 1, 3]   # lower rates cut (header)
     seeds: [1, 2]          # averaged per point, error across seeds (header)
     rest_seeds: [1, 2, 3]  # three initial conditions at rest (fig:phi-edi0)
     dt: 0.025
-    t_end: 20.0
+    t_end: {min: 20, strain: 4, max: 40}  # 40 at gamma-dot = 0.1 and at rest, 20 above
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
-    resources: {mem_mb: 1000, runtime: 30}
+    resources: {mem_mb: 1000}  # runtime: from the cost table
   shakers_rest:
     description: "tab:shakers last row: extra phi without shear"
     model: fsd
@@ -96,7 +132,7 @@ scenes:
     dt: 0.025
     t_end: 20.0
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
-    resources: {mem_mb: 1000, runtime: 30}
+    resources: {mem_mb: 1000}
   abps:
     description: "tab:ABPs: five persistence lengths at phi = 0.1"
     model: fsd
@@ -115,7 +151,7 @@ scenes:
     dt: 0.025
     t_end: 60.0
     output: {frame_every: 8, series_every: 1, checkpoint_every: 400}
-    resources: {mem_mb: 1000, runtime: 60}
+    resources: {mem_mb: 1000}
   passive:
     description: "passive spheres (activity off) for the Krieger-Dougherty fit"
     model: fsd
@@ -129,18 +165,33 @@ scenes:
     dt: 0.025
     t_end: 20.0
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
-    resources: {mem_mb: 1000, runtime: 30}
+    resources: {mem_mb: 1000}
   size:
     description: "fig:eta-N: size dependence at a small shear rate"
     model: fsd
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
-    N: [128, 256, 512]
+    N: [128, 256]   # fig:eta-N drawn; it decides nothing at this scale (header)
     phi: [0.1]
-    cases: [{B2: 0.2}, {B2: -0.2}, {B1: 0.1, tau_r: 150.0}]
+    cases: [{B2: 0.2}, {B2: -0.2}]
     shear_rate: [0.001]
     dt: 0.025
     t_end: 20.0
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
-    resources: {mem_mb: 2000, runtime: 60}
+    resources: {mem_mb: 2000}
+  decider:
+    description: "pullers against pushers at phi = 0.4, Pe ~ 3 (header): <p_x p_y> and eta_r"
+    model: fsd
+    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
+    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
+    N: [128]
+    phi: [0.4]
+    cases: [{B2: 0.2}, {B2: -0.2}]
+    shear_rate: [0.015]    # Pe ~ 3 with D0 ~ 5e-3 at phi = 0.4
+    seeds: [1, 2, 3, 4]    # the error includes the spread across seeds
+    dt: 0.025
+    t_end: 400.0           # 4 orientation memories
+    output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
+    resources: {mem_mb: 1000}

@@ -10,15 +10,14 @@
 # reference within two standard errors in the reduced stability map
 # (bench/stability_map.py, issue 6) at 12.5x fewer solves.  For the paper's own
 # scheme set `integrator: euler`, `dt: 1.0e-3`, drop `adaptive:`, multiply
-# every `*_every` by 25 and every runtime by about 6.  Runtimes below: 0.8 s per
-# solve at N = 1024 measured on 2 threads (bench/bench_solve.py), up to twice
-# heun's steps (the adaptive safety net), and a factor of two to spare.  Since
-# the long-wave preconditioner, passive OpenMP waiting and the build changes of
-# 2026-12-15 a solve from zero at N = 1024 takes 0.15-0.21 s and a warm-started
-# solve in a run (operators included) 0.05-0.07 s (phi = 0.1-0.4,
-# bench/README.md), so the runtimes are several times longer than needed; they
-# were left as they are (a longer request costs queue time, a shorter one can
-# lose a run).
+# every `*_every` by 25 and multiply the cost (and the runtimes) by about 6.
+#
+# Run times per job (`resources.runtime`) are not given: every simulate job
+# asks for 3x its estimate from the measured cost table plus 10 minutes
+# (src/fsd/data/cost/, `snakemake cost --configfile config/paper.yaml`).  The
+# estimate assumes no gain from threads (the measured gain of a second thread
+# is small at these sizes, bench/README.md), so it is on the safe side; at
+# N = 2048-8192 it extrapolates the table's N = 512-1024 power law.
 #
 # Shear-rate grid.  The tables give only "gamma-dot in [0, 3]".  Reconstruction:
 # 0 (the rest state every Phi_0, Pi_0 and D0 normalisation needs), then a 1-2-5
@@ -28,16 +27,25 @@
 # 0.003: fig:pxpy's 1 < Pe < 10 is gamma-dot ~ 0.001-0.008 for B2 = +-0.2 with
 # the D0 ~ 8e-4 measured in the default runs (N = 128, phi = 0.1-0.4).
 #
-# Run lengths are not given in the paper; they are our choice: shakers
-# t_end = 200 (10 tau_a for the slowest, B2 = 0.05, tau_a = 20), ABPs 600 (4 tau_r
-# for the slowest, tau_r = 150).  Resources are per simulate job.
+# Run lengths are not given in the paper.  Ours follow the physics (t_end
+# rules, fsd.workflow_config.RunLength): t_end = min(max(min, strain/gamma-dot,
+# tau_a a/|B2|, tau_r tau_r), max), rest runs at the cap.  The time scales at
+# the low-Pe end (N = 128, B2 = 0.2, measured): the orientation memory
+# <p(t).p(0)> is 0.49 at t = 100 and 0.24 at t = 200 (phi = 0.2), of order 100
+# at phi = 0.4 too; D0 needs t >~ 600 at phi = 0.4 (MSD still rising at a lag
+# of 200).  So every run is at least 200 long (2 memories; at gamma-dot >= 0.1
+# that is a strain >= 20), the strain term gives 20/gamma-dot, and the cap of
+# 2000 (20 memories, 2000 at rest for D0, Phi_0, Pi_0) decides below
+# gamma-dot = 0.01.  Shakers: {min: 200, strain: 20, tau_a: 40, max: 2000}
+# (tau_a = 20, 10, 5 for |B2| = 0.05, 0.1, 0.2: 800, 400, 200 at the least);
+# ABPs: tau_r: 4 (4 reorientation times, 600 for the slowest).
 #
 # Initial orientations: balanced sets of eight (zero initial <p>, <p_x p_y>;
 # config/config.yaml's header has the measurements).  The spread of
 # <p_x p_y> between initial conditions is about 0.023 sqrt(128/N), with a
 # correlation time near 100 at phi = 0.2: one N = 1024, t_end = 200 run
-# resolves <p_x p_y> to about +-0.008.  Add seeds (`seeds: [1, 2, 3, 4]`) or
-# run longer where fig:pxpy needs less.
+# resolves <p_x p_y> to about +-0.008, a run of 2000 (the cap, gamma-dot <=
+# 0.01) to about 0.023 sqrt(128/1024) sqrt(200/1800) = 0.0027.
 description: "paper scale: N = 1024 (size scene to 8192), tab:shakers and tab:ABPs"
 reduce: {groups: 16}
 scenes:
@@ -54,10 +62,10 @@ scenes:
     seeds: [1]
     rest_seeds: [1, 2, 3]  # three initial conditions (fig:phi-edi0)
     dt: 0.025
-    t_end: 200.0
+    t_end: {min: 200, strain: 20, tau_a: 40, max: 2000}  # header
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 960}
+    resources: {mem_mb: 8000}  # runtime: from the cost table (header)
     structure_stride: 2
   shakers_rest:
     description: "tab:shakers row 4: phi = 5 %, 15 %, ..., 45 % at rest"
@@ -71,10 +79,10 @@ scenes:
     shear_rate: [0]
     rest_seeds: [1, 2, 3]
     dt: 0.025
-    t_end: 200.0
+    t_end: 1000.0  # Phi_0 at rest: 10 orientation memories
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 960}
+    resources: {mem_mb: 8000}
   abps:
     description: "tab:ABPs"
     model: fsd
@@ -91,10 +99,10 @@ scenes:
       - {B1: 0.1, tau_r: 150.0}    # l_p = 10
     shear_rate: [0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 3]
     dt: 0.025
-    t_end: 600.0
+    t_end: {min: 200, strain: 20, tau_r: 4, max: 2000}  # header
     output: {frame_every: 80, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 2880}
+    resources: {mem_mb: 8000}
     structure_stride: 2
   passive:
     description: "passive spheres for the Krieger-Dougherty fit (fig:visc b)"
@@ -107,10 +115,10 @@ scenes:
     cases: [{}]
     shear_rate: [1]
     dt: 0.025
-    t_end: 100.0
+    t_end: 100.0  # gamma-dot = 1: strain 100
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
     threads: 8
-    resources: {mem_mb: 8000, runtime: 480}
+    resources: {mem_mb: 8000}
   size:
     description: "appendix fig:eta-N: N = 1024 to 8192 at phi = 0.1, gamma-dot = 1e-3"
     model: fsd
@@ -122,7 +130,7 @@ scenes:
     cases: [{B2: 0.2}, {B2: -0.2}, {B1: 0.1, tau_r: 150.0}]
     shear_rate: [0.001]
     dt: 0.025
-    t_end: 600.0
+    t_end: 1000.0  # gamma-dot = 1e-3: 10 orientation memories (strain 1)
     output: {frame_every: 200, series_every: 1, checkpoint_every: 400}
     threads: 16
-    resources: {mem_mb: 32000, runtime: 10080}
+    resources: {mem_mb: 32000}

@@ -337,3 +337,21 @@ def test_bench_config_is_strict():
     assert load_workflow_config({**raw, "bench": {"quick": "true"}}).bench.quick is True
     with pytest.raises(WorkflowConfigError, match="bench.fast"):
         load_workflow_config({**raw, "bench": {"fast": True}})
+
+
+def test_cost_table_script_writes_the_columns_fsd_cost_reads(tmp_path):
+    """bench/cost_table.py at N = 16 (two short runs): a table that fsd.cost can use."""
+    from fsd.cost import cost_per_time, load_cost_table
+
+    out = tmp_path / "cost.csv"
+    cmd = [sys.executable, str(BENCH / "cost_table.py"), "--N", "16", "--phi", "0.1"]
+    cmd += ["--t1", "0.05", "--t2", "0.15", "--no-extras", "--no-job-start", "--out", str(out)]
+    subprocess.run(cmd, check=True, env=ENV, cwd=tmp_path, capture_output=True)
+    table = load_cost_table(out)
+    assert list(table["kind"]) == ["shaker"]
+    row = table.iloc[0]
+    assert row["cpu_t2_s"] > row["cpu_t1_s"] > 0
+    assert row["cpu_s_per_time"] == pytest.approx(
+        (row["cpu_t2_s"] - row["cpu_t1_s"]) / 0.1, rel=1e-2
+    )
+    assert cost_per_time(16, 0.1, table=table) == pytest.approx(row["cpu_s_per_time"])

@@ -57,7 +57,9 @@ def test_cost_of_a_tiny_config_matches_its_measured_time(tmp_path):
         path = tmp_path / f"run{k}.yaml"
         path.write_text(run_config_text(rc))
         cmd = [sys.executable, "-m", "fsd", "run", str(path), "--out", str(tmp_path / f"{k}.nc")]
-        subprocess.run(cmd + ["--threads", "1", "--no-progress"], check=True, env=env)
+        subprocess.run(
+            cmd + ["--threads", "1", "--no-progress"], check=True, env=env, capture_output=True
+        )
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime

@@ -28,7 +28,7 @@ from fsd.workflow_config import (
     run_config_text,
 )
 
-CONFIGS = ("ci", "config", "paper")
+CONFIGS = ("ci", "config", "paper", "workstation")
 
 
 _copy = copy_workflow
@@ -139,7 +139,12 @@ def test_paper_dry_run_with_slurm_profile_resources(wf, tmp_path):
     assert len(blocks) == len(size["cases"])
     block = blocks[0]
     assert f"mem_mb={size['resources']['mem_mb']}" in block
-    assert f"runtime={size['resources']['runtime']}" in block
+    # no runtime in the scene: the one from the measured cost table
+    from fsd.cost import runtime_minutes
+
+    runs = expand_runs(load_workflow_config(paper))
+    name = next(n for n in runs if n.startswith("size/N8192_") and n in block)
+    assert f"runtime={runtime_minutes(*runs[name], size['threads'])}" in block
     assert f"NUMBA_NUM_THREADS={size['threads']} " in block
     assert f"--threads {size['threads']} " in block
     assert "slurm_account=YOUR_ACCOUNT" in text

@@ -52,8 +52,10 @@ __all__ = [
 
 #: The table's solves per unit time (adaptive Heun at dt_max = 0.025).
 TABLE_SOLVES = 2.0 / 0.025
-#: Requested wall time = RUNTIME_SAFETY × estimate + 5 minutes (rule of `resources.runtime`).
-RUNTIME_SAFETY = 2.0
+#: Requested wall time = RUNTIME_SAFETY × estimate + 10 minutes (`resources.runtime` not
+#: given): on the shared 2-core machine of the table the wall time of a run was 1.5-4× its
+#: CPU time (load 4-9), and a job past its runtime is stopped (it resumes from its checkpoint).
+RUNTIME_SAFETY = 3.0
 
 
 def load_cost_table(path=None) -> pd.DataFrame:
@@ -189,9 +191,9 @@ def run_cost(run, rc: dict, threads: int = 1, table=None) -> RunCost:
 
 
 def runtime_minutes(run, rc: dict, threads: int = 1, table=None) -> int:
-    """Wall time to request for one run's job: RUNTIME_SAFETY × estimate + 5 minutes."""
+    """Wall time to request for one run's job: RUNTIME_SAFETY × estimate + 10 minutes."""
     wall = run_cost(run, rc, threads, table).wall_s
-    return int(math.ceil(RUNTIME_SAFETY * wall / 60.0 + 5.0))
+    return int(math.ceil(RUNTIME_SAFETY * wall / 60.0 + 10.0))
 
 
 def config_cost(cfg, table=None) -> pd.DataFrame:
@@ -214,8 +216,10 @@ def config_cost(cfg, table=None) -> pd.DataFrame:
                 "t_end_min": math.inf,
                 "t_end_max": 0.0,
                 "cpu_h": 0.0,
+                "core_h": 0.0,
                 "longest_job_h": 0.0,
                 "runtime_min": math.inf,
+                "runtime_max": 0,
                 "short": 0,
                 "threads": scene.threads,
             },
@@ -225,8 +229,10 @@ def config_cost(cfg, table=None) -> pd.DataFrame:
         r["t_end_min"] = min(r["t_end_min"], rc["t_end"])
         r["t_end_max"] = max(r["t_end_max"], rc["t_end"])
         r["cpu_h"] += c.cpu_s / 3600.0
+        r["core_h"] += c.wall_s * scene.threads / 3600.0
         r["longest_job_h"] = max(r["longest_job_h"], c.wall_s / 3600.0)
         r["runtime_min"] = min(r["runtime_min"], asked)
+        r["runtime_max"] = max(r["runtime_max"], asked)
         r["short"] += int(asked * 60.0 < c.wall_s)
     out = pd.DataFrame(rows.values())
     if len(out):
@@ -240,22 +246,31 @@ def cost_report(cfg, cores: int = 2, table=None) -> str:
     lines = [
         "expected cost (fsd/data/cost/cost_table.csv; one thread per run, CPU time)",
         f"{'scene':<13}{'runs':>6} {'N':<16}{'t_end':>13}{'CPU h':>10}"
-        f"{'longest job h':>15}{'runtime asked':>15}",
+        f"{'longest job h':>15}  runtime asked (min)",
     ]
     for _, r in df.iterrows():
         t = f"{r['t_end_min']:g}" + (
             f"-{r['t_end_max']:g}" if r["t_end_max"] != r["t_end_min"] else ""
         )
         short = f"  ({r['short']} jobs asked for less than the estimate)" if r["short"] else ""
+        asked = f"{r['runtime_min']:.0f}" + (
+            f"-{r['runtime_max']:.0f}" if r["runtime_max"] != r["runtime_min"] else ""
+        )
         lines.append(
             f"{r['scene']:<13}{r['runs']:>6} {r['N']:<16}{t:>13}{r['cpu_h']:>10.2f}"
-            f"{r['longest_job_h']:>15.2f}{r['runtime_min']:>12.0f} min{short}"
+            f"{r['longest_job_h']:>15.2f}  {asked}{short}"
         )
     total = float(df["cpu_h"].sum()) if len(df) else 0.0
     longest = float(df["longest_job_h"].max()) if len(df) else 0.0
     lines.append(f"total: {total:.2f} CPU hours")
+    if len(df) and (df["threads"] > 1).any():
+        lines.append(
+            f"core hours reserved (threads x wall time, no gain from threads assumed): "
+            f"{float(df['core_h'].sum()):.1f}"
+        )
     lines.append(
         f"on {cores} cores (one run per core): at least {max(total / cores, longest):.2f} h "
-        "of wall time on an otherwise idle machine"
+        "of wall time on an otherwise idle machine (simulations only; the reductions and "
+        "figures add about a quarter: 0.4 h of the 1.9 h default run of 2026-12-15)"
     )
     return "\n".join(lines)

@@ -50,7 +50,7 @@ def run_setting(wildcards, key):
     """A scene setting (threads, mem_mb, runtime) of the run named by the wildcards.
 
     A runtime not given in the scene comes from the measured cost table
-    (fsd.cost.runtime_minutes: twice the estimate plus 5 minutes)."""
+    (fsd.cost.runtime_minutes: three times the estimate plus 10 minutes)."""
     name = f"{wildcards.scene}/{wildcards.point}"
     scene = scene_of(name)
     if key == "threads":
