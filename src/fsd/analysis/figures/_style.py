@@ -76,7 +76,7 @@ def shaker_style(B2: float) -> dict:
 
 
 #: Legend entry of the points :func:`marked` selects (drawn with a cross on top).
-MARK_LABEL = "× not at steady state / incomplete"
+MARK_LABEL = "not at steady state / incomplete"
 
 
 def _truth(col) -> np.ndarray:
@@ -114,7 +114,7 @@ def errorbar(ax, x, y, yerr=None, xerr=None, marked=None, **kw):
     """Error bars on finite points only; sorted by x.
 
     ``marked`` (one bool per point, e.g. :func:`marked` of the rows): those
-    points get a cross on top, and every legend of the figure then carries
+    points get a black cross on top, and every legend of the figure then carries
     :data:`MARK_LABEL` (:func:`legend`, :func:`mark_handles`).
     """
     x, y = np.asarray(x, float), np.asarray(y, float)
@@ -139,7 +139,7 @@ def errorbar(ax, x, y, yerr=None, xerr=None, marked=None, **kw):
                     marker="x",
                     ms=max(float(ms), 2.0) * 1.4,
                     mew=0.9,
-                    color=out.lines[0].get_color(),
+                    color="k",  # visible on filled and on open markers
                     zorder=out.lines[0].get_zorder() + 0.1,
                 )
                 ax.figure._fsd_marked = True
