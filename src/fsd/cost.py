@@ -46,6 +46,7 @@ __all__ = [
     "run_cost",
     "config_cost",
     "cost_report",
+    "print_cost_report",
     "runtime_minutes",
     "RUNTIME_SAFETY",
 ]
@@ -274,3 +275,13 @@ def cost_report(cfg, cores: int = 2, table=None) -> str:
         "figures add about a quarter: 0.4 h of the 1.9 h default run of 2026-12-15)"
     )
     return "\n".join(lines)
+
+
+def print_cost_report(cfg, cores: int = 2, log=None) -> str:
+    """Print :func:`cost_report` (and write it to ``log``); the ``snakemake cost`` rule."""
+    text = cost_report(cfg, cores=cores)
+    print(text)
+    if log is not None:
+        with open(log, "w") as fh:
+            fh.write(text + "\n")
+    return text

@@ -5,7 +5,7 @@ import yaml
 
 import fsd
 from fsd.analysis.figures import module_file
-from fsd.cost import cost_report, runtime_minutes
+from fsd.cost import print_cost_report, runtime_minutes
 from fsd.workflow_config import (
     CURVES,
     FIGURES,

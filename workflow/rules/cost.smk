@@ -6,7 +6,10 @@
 
 
 rule cost:
-    """Print the expected CPU hours of every scene of the configuration and in total."""
+    """Print the expected CPU hours of every scene of the configuration and in total
+    (also written to the log)."""
+    log:
+        "results/logs/cost.log",
     localrule: True
     run:
-        print(cost_report(CFG, cores=workflow.cores if workflow.cores else 1))
+        print_cost_report(CFG, cores=workflow.cores or 1, log=log[0])
