@@ -373,6 +373,8 @@ def test_every_figure_draws_from_short_runs(tmp_path):
     Exercises every rule's Python (run configs, fsd.runs.driver.run, the reductions,
     the merges, each figure function) without the Snakemake process overhead.
     """
+    import xarray as xr
+
     from fsd.analysis import figures as F
     from fsd.analysis.figures import data as D
     from fsd.runs.driver import run
@@ -382,11 +384,17 @@ def test_every_figure_draws_from_short_runs(tmp_path):
     for scene in raw["scenes"].values():
         scene["t_end"] = 1.0  # 40 steps of 0.025
         scene["output"] = {"frame_every": 1, "series_every": 1, "checkpoint_every": 400}
+    # a rule: 1.0 when sheared (gamma-dot = 1), the cap 1.2 at rest
+    raw["scenes"]["shakers"]["t_end"] = {"min": 1.0, "strain": 0.5, "max": 1.2}
     cfg = load_workflow_config(raw)
     root = tmp_path / "results"
-    for name, (_r, rc) in expand_runs(cfg).items():
+    for name, (r, rc) in expand_runs(cfg).items():
         nc = root / "runs" / f"{name}.nc"
         run(rc, nc, threads=1, progress=False)
+        if r.scene == "shakers":  # the resolved run length is in the trajectory
+            with xr.open_dataset(nc) as ds:
+                assert ds.attrs["t_end"] == (1.2 if r.shear_rate == 0 else 1.0), name
+                assert float(ds["sample_time"].values[-1]) == pytest.approx(ds.attrs["t_end"])
         t = root / "tables" / "runs" / name
         D.reduce_run(nc, t / "scalars.csv", t / "samples.csv", t / "frames.csv", groups=4)
     for fig in cfg.figures:

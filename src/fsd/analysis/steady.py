@@ -236,10 +236,11 @@ def steady_start(times, *series, batch: int = 5, min_taus: float = MIN_WINDOW_TA
     """Common start of the steady window of one or more series on ``times``.
 
     Each series gets its own MSER-``batch`` truncation; the latest one is used
-    for all.  The run counts as settled only if every series' transient ended
-    and the common window spans at least ``min_taus`` integrated correlation
-    times of every series (:func:`integrated_autocorrelation_time` on the
-    window, times the mean sample spacing).
+    for all.  The run counts as settled only if every series' transient ended,
+    the common window spans at least ``min_taus`` integrated correlation times
+    of every series (:func:`integrated_autocorrelation_time` on the window,
+    times the mean sample spacing), and no series drifts across the window
+    (:func:`window_drift`).
     """
     times = np.asarray(times, dtype=np.float64).ravel()
     if not series:

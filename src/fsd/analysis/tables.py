@@ -87,9 +87,9 @@ def reduce_scalars(
     if t0 is None:
         t0 = state.t0
         settled = state.settled
-    else:  # a window given by hand: settled if it starts after the transient and is long enough
+    else:  # a window given by hand: inside a settled automatic one, and long enough
         window = float(C.sample_times(ds)[-1] - t0)
-        settled = bool(state.transient_over and t0 >= state.t0 and window >= MIN_WINDOW_TAUS * tau)
+        settled = bool(state.settled and t0 >= state.t0 and window >= MIN_WINDOW_TAUS * tau)
     params = run_parameters(ds)
     rows = {}
     rows.update(stress_observables(ds, t0))
