@@ -132,10 +132,10 @@ class RunLength(_Strict):
     at least as long as the slowest of them; D0 in particular needs the
     diffusive regime, hundreds of time units at φ = 0.4.  A term whose time
     scale does not exist drops out: ``tau_a`` at B2 = 0 (ABPs, passive
-    spheres), ``tau_r`` without a reorientation time (shakers, passive).  The result is rounded up to a whole number of frame
-    intervals (``output.frame_every``·``dt``) so the last frame lands on
-    t_end, and never exceeds ``max`` (rounded down to a frame interval if
-    needed).  The resolved number is each run's ``t_end`` (run configuration
+    spheres), ``tau_r`` without a reorientation time (shakers, passive).
+    The result is rounded up to a whole number of frame intervals
+    (``output.frame_every``·``dt``) so the last frame lands on t_end, and
+    never exceeds ``max`` (rounded down to a frame interval if needed).  The resolved number is each run's ``t_end`` (run configuration
     and trajectory attribute ``t_end``); run names do not depend on it.
     """
 
