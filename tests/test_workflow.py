@@ -29,7 +29,7 @@ from fsd.workflow_config import (
     run_config_text,
 )
 
-CONFIGS = ("ci", "config", "paper")
+CONFIGS = ("ci", "config", "paper", "workstation")
 
 
 _copy = copy_workflow
@@ -142,12 +142,18 @@ def test_paper_dry_run_with_slurm_profile_resources(wf, tmp_path):
     assert len(blocks) == len(size["cases"])
     block = blocks[0]
     assert f"mem_mb={size['resources']['mem_mb']}" in block
-    assert f"runtime={size['resources']['runtime']}" in block
+    # no runtime in the scene: the one from the measured cost table
+    from fsd.cost import runtime_minutes
+
+    runs = expand_runs(load_workflow_config(paper))
+    name = next(n for n in runs if n.startswith("size/N8192_") and n in block)
+    minutes = runtime_minutes(*runs[name], size["threads"])
+    assert f"runtime={minutes}" in block
     assert f"NUMBA_NUM_THREADS={size['threads']} " in block
     assert f"--threads {size['threads']} " in block
     # under SLURM the run stops with a checkpoint before the job's time limit:
     # the runtime less 10 % (at least 2 minutes), in seconds
-    runtime = 60 * size["resources"]["runtime"]
+    runtime = 60 * minutes
     assert f"${{SLURM_JOB_ID:+--max-wall {int(runtime - max(120, 0.1 * runtime))}}}" in block
     assert prof["retries"] >= 10  # resubmissions that carry a run through its time limits
     assert "slurm_account=YOUR_ACCOUNT" in text
@@ -169,6 +175,9 @@ def test_lint_is_clean(wf):
         (("scenes", "shakers", "t_ned"), 5.0, "scenes.shakers.t_ned"),
         (("scenes", "abps", "phi"), [0.1, 0.7], "scenes.abps.phi"),  # RunConfig: phi ≤ 0.55
         (("scenes", "shakers", "model"), "stokes", "scenes.shakers.model"),
+        (("scenes", "shakers", "t_end"), {"min": 1, "strian": 5, "max": 9}, "t_end.strian"),
+        (("scenes", "shakers", "t_end"), {"min": 10, "max": 5}, "scenes.shakers.t_end.max"),
+        (("scenes", "abps", "t_end"), {"min": 1, "tau_r": -2, "max": 9}, "scenes.abps.t_end.tau_r"),
     ],
 )
 def test_bad_config_value_stops_before_any_job(wf, tmp_path, path, value, named):
@@ -183,6 +192,52 @@ def test_bad_config_value_stops_before_any_job(wf, tmp_path, path, value, named)
     assert res.returncode != 0
     assert named in res.stdout + res.stderr
     assert not (wf / "results").exists(), "no job may run with an invalid configuration"
+
+
+def test_t_end_rule_gives_the_documented_lengths():
+    """t_end = min(max(min, strain/γ̇, tau_a/|B2|, tau_r·τ_r), max), up to a whole frame interval."""
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    sh = cfg["scenes"]["shakers"]
+    sh.update(
+        phi=[0.1],
+        cases=[{"B2": 0.2}, {"B2": -0.05}],
+        shear_rate=[0, 0.01, 0.1, 1],
+        dt=0.025,
+        output={"frame_every": 4},
+        t_end={"min": 20, "strain": 5, "tau_a": 20, "max": 300},
+    )
+    ab = cfg["scenes"]["abps"]
+    ab.update(phi=[0.1], cases=[{"B1": 0.1, "tau_r": 45.0}], shear_rate=[0, 1], dt=0.025)
+    ab.update(output={"frame_every": 4}, t_end={"min": 20, "strain": 5, "tau_r": 3, "max": 100})
+    runs = expand_runs(load_workflow_config(cfg))
+    got = {(r.scene, r.case.B2, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
+    # B2 = 0.2: tau_a = 5, 20 tau_a = 100; strain 5 needs 500 at 0.01 (capped), 50 at 0.1
+    assert got["shakers", 0.2, 0.0] == 300.0  # at rest strain/gamma-dot -> the cap
+    assert got["shakers", 0.2, 0.01] == 300.0  # the cap decides
+    assert got["shakers", 0.2, 0.1] == 100.0
+    assert got["shakers", 0.2, 1.0] == 100.0
+    # B2 = -0.05: 20 tau_a = 400, capped at 300
+    assert got["shakers", -0.05, 1.0] == 300.0
+    # ABPs: B2 = 0 drops tau_a; 3 tau_r = 135 > max = 100
+    assert got["abps", 0.0, 0.0] == 100.0
+    assert got["abps", 0.0, 1.0] == 100.0
+    ab["t_end"] = {"min": 20, "tau_r": 0.5, "max": 100}  # 22.5
+    ab["cases"] = [{"B1": 0.1, "tau_r": 45.0}, {"B1": 0.01, "tau_r": 15.0}]  # 22.5, 7.5
+    sh["t_end"] = {"min": 0.33, "max": 1.0}  # rounded up to a frame interval (0.1)
+    runs = expand_runs(load_workflow_config(cfg))
+    got = {(r.scene, r.case.tau_r, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
+    assert got["abps", 45.0, 0.0] == 22.5
+    assert got["abps", 15.0, 0.0] == 20.0  # min decides
+    assert got["abps", 15.0, 1.0] == 20.0
+    ab["t_end"] = {"min": 20, "strain": 30, "max": 100}
+    runs = expand_runs(load_workflow_config(cfg))
+    got = {(r.scene, r.case.tau_r, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
+    assert got["abps", 45.0, 1.0] == 30.0 and got["abps", 45.0, 0.0] == 100.0
+    assert got["shakers", None, 0.0] == 0.4
+    # names do not carry the run length
+    names = {n for n in runs}
+    cfg["scenes"]["shakers"]["t_end"] = 7.0
+    assert set(expand_runs(load_workflow_config(cfg))) == names
 
 
 def test_scene_adaptive_settings_reach_every_run_and_are_checked():
@@ -361,6 +416,8 @@ def test_every_figure_draws_from_short_runs(tmp_path):
     Exercises every rule's Python (run configs, fsd.runs.driver.run, the reductions,
     the merges, each figure function) without the Snakemake process overhead.
     """
+    import xarray as xr
+
     from fsd.analysis import figures as F
     from fsd.analysis.figures import data as D
     from fsd.runs.driver import run
@@ -370,11 +427,17 @@ def test_every_figure_draws_from_short_runs(tmp_path):
     for scene in raw["scenes"].values():
         scene["t_end"] = 1.0  # 40 steps of 0.025
         scene["output"] = {"frame_every": 1, "series_every": 1, "checkpoint_every": 400}
+    # a rule: 1.0 when sheared (gamma-dot = 1), the cap 1.2 at rest
+    raw["scenes"]["shakers"]["t_end"] = {"min": 1.0, "strain": 0.5, "max": 1.2}
     cfg = load_workflow_config(raw)
     root = tmp_path / "results"
-    for name, (_r, rc) in expand_runs(cfg).items():
+    for name, (r, rc) in expand_runs(cfg).items():
         nc = root / "runs" / f"{name}.nc"
         run(rc, nc, threads=1, progress=False)
+        if r.scene == "shakers":  # the resolved run length is in the trajectory
+            with xr.open_dataset(nc) as ds:
+                assert ds.attrs["t_end"] == (1.2 if r.shear_rate == 0 else 1.0), name
+                assert float(ds["sample_time"].values[-1]) == pytest.approx(ds.attrs["t_end"])
         t = root / "tables" / "runs" / name
         D.reduce_run(nc, t / "scalars.csv", t / "samples.csv", t / "frames.csv", groups=4)
     for fig in cfg.figures:

@@ -1,4 +1,5 @@
-"""Command line: ``python -m fsd run CONFIG.yaml [--out PATH] [--resume] [--max-wall 2h]``.
+"""Command line: ``python -m fsd run CONFIG.yaml [--out PATH] [--resume] [--max-wall 2h]``,
+``python -m fsd export RUN.nc OUT.gsd``, ``python -m fsd cost WORKFLOW.yaml``.
 
 Exit status of ``run``: 0 complete; 2 bad input (configuration, existing
 output); 3 a physical failure (overlap, GMRES, NaN, adaptive step at its
@@ -36,6 +37,9 @@ def _parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="validate a configuration and print it in full")
     c.add_argument("config")
     _export_parser(sub)
+    k = sub.add_parser("cost", help="expected CPU hours of a workflow configuration (YAML)")
+    k.add_argument("config", help="workflow configuration, e.g. config/paper.yaml")
+    k.add_argument("--cores", type=int, default=2, help="cores of the machine (default 2)")
     return ap
 
 
@@ -78,6 +82,16 @@ def main(argv=None) -> int:
     from .runs.config import ConfigError, dump_config, load_config
     from .runs.driver import EXIT_STOPPED, CheckpointError, RunError, RunStopped, run
 
+    if args.command == "cost":
+        from .cost import cost_report
+        from .workflow_config import WorkflowConfigError, load_workflow_config
+
+        try:
+            print(cost_report(load_workflow_config(args.config), cores=args.cores))
+        except WorkflowConfigError as err:
+            print(f"fsd: {err}", file=sys.stderr)
+            return 2
+        return 0
     try:
         if args.command == "check":
             print(dump_config(load_config(args.config)), end="")

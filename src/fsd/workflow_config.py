@@ -15,10 +15,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from .runs.config import Adaptive, ConfigError, FieldsError, cross_fields, validate, yaml_error
 
@@ -27,8 +37,10 @@ __all__ = [
     "WorkflowConfig",
     "Scene",
     "Case",
+    "RunLength",
     "Run",
     "SCENES",
+    "OPTIONAL_SCENES",
     "FIGURES",
     "CURVES",
     "load_workflow_config",
@@ -39,7 +51,13 @@ __all__ = [
 ]
 
 #: Scene names the figures know about.
-SCENES = ("shakers", "shakers_rest", "abps", "passive", "size")
+SCENES = ("shakers", "shakers_rest", "abps", "passive", "size", "decider")
+
+#: Scenes a figure reads if they are configured, but does not need: extra
+#: volume fractions at rest, and the long runs that decide the low-Pe claim
+#: (pullers against pushers at φ = 0.4, Pe ≈ 3: ⟨p_x p_y⟩ and η_r), which are
+#: drawn with the shaker families.
+OPTIONAL_SCENES = ("shakers_rest", "decider")
 
 #: Curve tables of :func:`fsd.analysis.tables.reduce_curves`.
 CURVES = ("rdf", "contact_mu", "shear_plane", "contact_directions", "orientation")
@@ -49,10 +67,10 @@ FIGURES: dict[str, tuple[str, ...]] = {
     "fig_snaps": ("shakers",),
     "fig_phi_edi0": ("shakers", "shakers_rest"),
     "fig_Pe_edi": ("shakers",),
-    "fig_visc": ("shakers", "passive"),
+    "fig_visc": ("shakers", "passive", "decider"),
     "fig_visc_phi10": ("shakers", "abps"),
     "fig_nsd": ("shakers", "abps"),
-    "fig_pxpy": ("shakers",),
+    "fig_pxpy": ("shakers", "decider"),
     "fig_ori": ("shakers", "abps"),
     "fig_map_ori": ("shakers",),
     "fig_gr": ("shakers", "abps"),
@@ -92,7 +110,72 @@ class Repulsion(_Strict):
 
 class Resources(_Strict):
     mem_mb: int = Field(2000, ge=100, description="memory per simulate job (MB)")
-    runtime: int = Field(60, ge=1, description="wall time per simulate job (minutes)")
+    runtime: int | None = Field(
+        None,
+        ge=1,
+        description="wall time per simulate job (minutes); null: from the measured cost table, "
+        "3x the estimate + 10 (fsd.cost.runtime_minutes)",
+    )
+
+
+class RunLength(_Strict):
+    """A run length from the physics of each run (``t_end: {min: 20, strain: 5, ...}``).
+
+    For a run of shear rate γ̇, stresslet B2 and reorientation time τ_r::
+
+        t_end = min(max(min, strain/γ̇, tau_a·τ_a, tau_r·τ_r), max)
+
+    with τ_a = a/|B2| (a = 1; the active time of the shakers, as on the γ̇τ_a
+    axis of the figures) and τ_r the ABPs' reorientation time.  At γ̇ = 0
+    ``strain`` gives its limit γ̇ → 0, i.e. the cap: a rest run is the
+    reference of every sheared run of its scene (Φ_0, Π_0, D0) and must be
+    at least as long as the slowest of them; D0 in particular needs the
+    diffusive regime, hundreds of time units at φ = 0.4.  A term whose time
+    scale does not exist drops out: ``tau_a`` at B2 = 0 (ABPs, passive
+    spheres), ``tau_r`` without a reorientation time (shakers, passive).
+    The result is rounded up to a whole number of frame intervals
+    (``output.frame_every``·``dt``) so the last frame lands on t_end, and
+    never exceeds ``max`` (rounded down to a frame interval if needed).  The resolved number is each run's ``t_end`` (run configuration
+    and trajectory attribute ``t_end``); run names do not depend on it.
+    """
+
+    min: float = Field(..., gt=0, allow_inf_nan=False, description="shortest run length")
+    strain: float | None = Field(
+        None,
+        gt=0,
+        allow_inf_nan=False,
+        description="t_end >= strain / gamma-dot (at gamma-dot = 0: the cap max)",
+    )
+    tau_a: float | None = Field(
+        None, gt=0, allow_inf_nan=False, description="t_end >= tau_a * a/|B2| (B2 != 0)"
+    )
+    tau_r: float | None = Field(
+        None, gt=0, allow_inf_nan=False, description="t_end >= tau_r * reorientation time (ABPs)"
+    )
+    max: float = Field(..., gt=0, allow_inf_nan=False, description="cap on the run length")
+
+    @field_validator("max")
+    @classmethod
+    def _cap(cls, v, info: ValidationInfo):
+        lo = info.data.get("min")
+        if lo is not None and v < lo:
+            raise ValueError(f"max = {v} is below min = {lo}")
+        return v
+
+    def length(self, shear_rate: float, B2: float, tau_r: float | None) -> float:
+        """The unrounded run length of one run (see the class docstring)."""
+        t = self.min
+        if self.strain is not None:
+            t = max(t, self.strain / shear_rate if shear_rate > 0 else math.inf)
+        if self.tau_a is not None and B2 != 0:
+            t = max(t, self.tau_a / abs(B2))
+        if self.tau_r is not None and tau_r is not None:
+            t = max(t, self.tau_r * tau_r)
+        return min(t, self.max)
+
+
+def _t_end_kind(v) -> str:
+    return "rule" if isinstance(v, (dict, RunLength)) else "number"
 
 
 class Scene(_Strict):
@@ -111,7 +194,14 @@ class Scene(_Strict):
         None, description="seeds of the shear_rate = 0 runs (initial conditions); default seeds"
     )
     dt: float = Field(1e-3, gt=0, allow_inf_nan=False)
-    t_end: float = Field(10.0, gt=0, allow_inf_nan=False)
+    t_end: Annotated[
+        Annotated[float, Field(gt=0, allow_inf_nan=False), Tag("number")]
+        | Annotated[RunLength, Tag("rule")],
+        Discriminator(_t_end_kind),
+    ] = Field(
+        10.0,
+        description="end time: a number, or a rule {min, strain, tau_a, tau_r, max} (RunLength)",
+    )
     integrator: Literal["euler", "heun", "adaptive"] = "euler"
     adaptive: Adaptive | None = Field(
         None, description="step control of integrator: adaptive (run configuration defaults)"
@@ -151,6 +241,7 @@ class Scenes(_Strict):
     abps: Scene | None = None
     passive: Scene | None = None
     size: Scene | None = None
+    decider: Scene | None = None
 
 
 class Reduce(_Strict):
@@ -186,8 +277,8 @@ class WorkflowConfig(_Strict):
                     f"unknown figure {fig!r} (known: {', '.join(FIGURES)})", "figures"
                 )
             for scene in FIGURES[fig]:
-                if scene == "shakers_rest":
-                    continue  # optional: extra volume fractions at rest
+                if scene in OPTIONAL_SCENES:
+                    continue
                 if getattr(self.scenes, scene) is None:
                     raise FieldsError(
                         f"figure {fig} needs scene {scene!r}, which is not configured",
@@ -200,7 +291,9 @@ class WorkflowConfig(_Strict):
 def _format_errors(err: ValidationError) -> str:
     lines = []
     for e in err.errors():
-        field = ".".join(str(p) for p in e["loc"]) or "(top level)"
+        # the tag of the t_end union ("number" or "rule") is not a key of the file
+        loc = [p for i, p in enumerate(e["loc"]) if not (i and e["loc"][i - 1] == "t_end")]
+        field = ".".join(str(p) for p in loc) or "(top level)"
         crossed = cross_fields(e)
         if crossed is not None:
             lines.append(crossed)
@@ -296,6 +389,19 @@ def _scene_runs(name: str, scene: Scene) -> list[Run]:
     return runs
 
 
+def resolve_t_end(run: Run, scene: Scene) -> float:
+    """The run length of one run: ``scene.t_end``, or its rule applied to the run."""
+    rule = scene.t_end
+    if not isinstance(rule, RunLength):
+        return float(rule)
+    unit = scene.output.frame_every * scene.dt  # the frame interval
+    t = rule.length(run.shear_rate, run.case.B2, run.case.tau_r)
+    k = math.ceil(t / unit - 1e-9)
+    if k * unit > rule.max * (1 + 1e-12):
+        k = max(1, math.floor(rule.max / unit + 1e-9))
+    return float(f"{k * unit:.12g}")
+
+
 def run_config(run: Run, scene: Scene) -> dict:
     """The run configuration (``fsd.runs.config`` keys) of one run."""
     c = run.case
@@ -309,7 +415,7 @@ def run_config(run: Run, scene: Scene) -> dict:
         "tolerance": float(scene.tolerance),
         "integrator": scene.integrator,
         "dt": float(scene.dt),
-        "t_end": float(scene.t_end),
+        "t_end": resolve_t_end(run, scene),
         "output": scene.output.model_dump(),
         "initial": {"orientations": scene.orientations},
         "seed": int(run.seed),

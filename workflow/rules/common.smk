@@ -5,6 +5,7 @@ import yaml
 
 import fsd
 from fsd.analysis.figures import module_file
+from fsd.cost import print_cost_report, runtime_minutes
 from fsd.workflow_config import (
     CURVES,
     FIGURES,
@@ -53,11 +54,18 @@ def scene_of(name):
 
 
 def run_setting(wildcards, key):
-    """A scene setting (threads, mem_mb, runtime) of the run named by the wildcards."""
-    scene = scene_of(f"{wildcards.scene}/{wildcards.point}")
+    """A scene setting (threads, mem_mb, runtime) of the run named by the wildcards.
+
+    A runtime not given in the scene comes from the measured cost table
+    (fsd.cost.runtime_minutes: three times the estimate plus 10 minutes)."""
+    name = f"{wildcards.scene}/{wildcards.point}"
+    scene = scene_of(name)
     if key == "threads":
         return scene.threads
-    return getattr(scene.resources, key)
+    value = getattr(scene.resources, key)
+    if key == "runtime" and value is None:
+        return runtime_minutes(*RUNS[name], scene.threads)
+    return value
 
 
 def _figure_runs():

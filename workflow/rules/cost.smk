@@ -1,0 +1,15 @@
+# Expected cost of the configuration (fsd.cost, the measured table in
+# src/fsd/data/cost/): not part of `all`.
+#
+#   snakemake cost                                   # config/config.yaml
+#   snakemake cost --configfile config/paper.yaml
+
+
+rule cost:
+    """Print the expected CPU hours of every scene of the configuration and in total
+    (also written to the log)."""
+    log:
+        "results/logs/cost.log",
+    localrule: True
+    run:
+        print_cost_report(CFG, cores=workflow.cores or 1, log=log[0])
