@@ -95,6 +95,20 @@ class SaddleSolution:
     z: np.ndarray  # the raw solution vector, for warm starts
 
 
+@dataclass(frozen=True)
+class PreconditionerFactors:
+    """The parts of the preconditioner P that depend on the configuration:
+    the incomplete Cholesky factor of A and the long-wave Woodbury factors
+    (module docstring).  Read-only once built, so solvers can share them."""
+
+    n: int
+    schur: IncompleteCholesky
+    modes: int
+    basis: object = None
+    W: np.ndarray | None = None
+    Qinv: np.ndarray | None = None
+
+
 class SaddlePointSolver:
     """Build once per configuration, solve for any right-hand side."""
 
@@ -108,28 +122,60 @@ class SaddlePointSolver:
         long_wave: bool = True,
         min_eigenvalue: float = 5.0,
         nmax: int = 2,
+        factors: PreconditionerFactors | None = None,
     ):
         """``long_wave``: add to Â the long-wave modes whose eigenvalue is at least
         ``min_eigenvalue`` times the self mobility, with |n|∞ ≤ ``nmax``
-        (``fsd.operators.longwave.long_wave_basis``)."""
+        (``fsd.operators.longwave.long_wave_basis``).
+
+        ``factors``: the preconditioner of an earlier configuration of the same
+        particles (``self.factors`` of another solver), used instead of building
+        one.  It is only a preconditioner: the solution still meets ``tol``
+        against this configuration's operator; only the iterations can change
+        (``fsd.model.reuse``).
+        """
         self.far = far
         self.near = near
         self.n = n = far.n
         self.size = 17 * n
-        diag = np.tile(SELF_RESISTANCE_FU, n)
-        if near is not None:
-            A = sp.csr_matrix(near.close_R_FU(r_precond)) + sp.diags(diag)
-        else:
-            A = sp.diags(diag, format="csr")
         self.precondition = precondition
-        self._schur = IncompleteCholesky(A) if precondition else None
         self._ahat_inv = 1.0 / np.tile(SELF_MOBILITY, n)
         #: seconds spent in each stage since construction (far, near, precond)
         self.timings = {"far": 0.0, "near": 0.0, "precond": 0.0}
         self.modes = 0  # long-wave columns in the preconditioner
+        if factors is not None:
+            if factors.n != n:
+                raise ValueError(f"SaddlePointSolver: factors are for N = {factors.n}, not N = {n}")
+            self.precondition = True
+            self._schur = factors.schur
+            if factors.modes:
+                self._basis, self._W, self._Qinv = factors.basis, factors.W, factors.Qinv
+                self.modes = factors.modes
+            return
+        diag = np.tile(SELF_RESISTANCE_FU, n)
+        if near is not None and precondition:
+            A = sp.csr_matrix(near.close_R_FU(r_precond)) + sp.diags(diag)
+        else:
+            A = sp.diags(diag, format="csr")
+        self._schur = IncompleteCholesky(A) if precondition else None
         if precondition and long_wave:
             with one_blas_thread():  # blocks of 16 columns: threads only cost wake-ups
                 self._long_wave(far.positions, far.box, min_eigenvalue, nmax)
+
+    @property
+    def factors(self) -> PreconditionerFactors:
+        """This solver's preconditioner, for reuse by a later configuration."""
+        if not self.precondition:
+            raise ValueError("SaddlePointSolver: built with precondition=False, no factors")
+        m = self.modes
+        return PreconditionerFactors(
+            n=self.n,
+            schur=self._schur,
+            modes=m,
+            basis=self._basis if m else None,
+            W=self._W if m else None,
+            Qinv=self._Qinv if m else None,
+        )
 
     def _long_wave(self, x, box, min_eigenvalue, nmax):
         """The Woodbury factors of the module docstring.

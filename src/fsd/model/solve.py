@@ -22,9 +22,18 @@ import numpy as np
 
 from ..dynamics.kinematics import imposed_flow, squirmer_kinematics
 from ..tensors import pack, unpack
-from .saddle import SaddlePointSolver, SolverError, one_blas_thread
+from .reuse import PreconditionerReuse
+from .saddle import PreconditionerFactors, SaddlePointSolver, SolverError, one_blas_thread
 
-__all__ = ["solve", "Solution", "BulkStress", "SolverError", "check_model", "AVAILABLE_MODELS"]
+__all__ = [
+    "solve",
+    "rebuild_preconditioner",
+    "Solution",
+    "BulkStress",
+    "SolverError",
+    "check_model",
+    "AVAILABLE_MODELS",
+]
 
 #: Model levels that this version can solve.
 AVAILABLE_MODELS = ("none", "farfield", "fsd")
@@ -85,6 +94,7 @@ def solve(
     guess=None,
     threads: int = 1,
     lubrication: dict | None = None,
+    reuse: PreconditionerReuse | None = None,
 ) -> Solution:
     """Velocities and stresslets of force- and torque-free squirmers.
 
@@ -95,7 +105,9 @@ def solve(
     that is well defined in a periodic box).  ``tol`` is the relative
     tolerance of both the Ewald sum and GMRES; ``guess`` a previous Solution
     of the same particles, or its ``raw`` vector (warm start); ``lubrication`` options of
-    ``NearField`` (r_lub, h_min).
+    ``NearField`` (r_lub, h_min); ``reuse`` a ``fsd.model.reuse.PreconditionerReuse``
+    that keeps the preconditioner from one solve to the next (the result
+    meets ``tol`` either way).
     """
     check_model(model)
     x = np.asarray(positions, dtype=np.float64)
@@ -113,23 +125,31 @@ def solve(
         Omega = Os + ROTATIONAL_MOBILITY * L
         S = STRESSLET_COEFF * (Einf[None] + Es)
     else:
-        from ..operators.farfield import FarFieldMobility
-        from ..operators.nearfield import NearField
-
         x0 = getattr(guess, "raw", guess)
         if x0 is not None and np.shape(x0) != (17 * n,):
             x0 = None  # another particle number: no warm start
         # the operators' numpy work is small blocks, where threaded BLAS only
         # costs wake-ups (saddle.one_blas_thread); the kernels keep `threads`
         with one_blas_thread():
-            far = FarFieldMobility(x, box, tol=tol, xi=xi, threads=threads)
-            near = None
-            if model == "fsd":  # the far field's pair list serves when it reaches r_lub
-                near = NearField(x, box, pairs=far.pairs, **(lubrication or {}))
-            solver = SaddlePointSolver(far, near)
-            res = solver.solve(
-                pack(Einf[None] + Es), np.concatenate([F, L], axis=1), tol=tol, x0=x0
-            )
+            far, near = _operators(x, box, model, tol, xi, threads, lubrication)
+            E_tilde = pack(Einf[None] + Es)
+            FL = np.concatenate([F, L], axis=1)
+            factors = None if reuse is None else reuse.factors(n)
+            res = None
+            if factors is not None:
+                try:
+                    res = SaddlePointSolver(far, near, factors=factors).solve(
+                        E_tilde, FL, tol=tol, x0=x0
+                    )
+                except SolverError:
+                    res = None  # the kept preconditioner did not do: a fresh one
+            if res is None:
+                solver = SaddlePointSolver(far, near)
+                if reuse is not None:
+                    reuse.built(solver.factors, x, box)
+                res = solver.solve(E_tilde, FL, tol=tol, x0=x0)
+            if reuse is not None:
+                reuse.record(res.iterations)
         U = Us + res.V[:, :3]
         Omega = Os + res.V[:, 3:]
         S = unpack(res.S)
@@ -142,3 +162,37 @@ def solve(
     return Solution(
         U=U, Omega=Omega, S=S, stress=stress, E_s=Es, iterations=iterations, model=model, raw=raw
     )
+
+
+def _operators(x, box, model, tol, xi, threads, lubrication):
+    """The far field and (``fsd``) the near field of one configuration."""
+    from ..operators.farfield import FarFieldMobility
+    from ..operators.nearfield import NearField
+
+    far = FarFieldMobility(x, box, tol=tol, xi=xi, threads=threads)
+    near = None
+    if model == "fsd":  # the far field's pair list serves when it reaches r_lub
+        near = NearField(x, box, pairs=far.pairs, **(lubrication or {}))
+    return far, near
+
+
+def rebuild_preconditioner(
+    positions,
+    box,
+    *,
+    model: str = "fsd",
+    tol: float = 1e-3,
+    xi=None,
+    threads: int = 1,
+    lubrication: dict | None = None,
+) -> PreconditionerFactors:
+    """The preconditioner that ``solve`` with these arguments builds at
+    ``positions`` (bitwise: the same operators from the same numbers), for
+    ``PreconditionerReuse.from_arrays`` on resuming a run."""
+    check_model(model)
+    if model == "none":
+        raise ValueError("rebuild_preconditioner: model 'none' has no preconditioner")
+    x = np.asarray(positions, dtype=np.float64)
+    with one_blas_thread():
+        far, near = _operators(x, box, model, tol, xi, threads, lubrication)
+        return SaddlePointSolver(far, near).factors

@@ -96,7 +96,8 @@ from ..dynamics.integrators import (
     rotational_noise,
 )
 from ..dynamics.kinematics import imposed_flow
-from ..model.solve import SolverError, check_model, solve
+from ..model.reuse import PreconditionerReuse, extrapolate
+from ..model.solve import SolverError, check_model, rebuild_preconditioner, solve
 from ..tensors import to_pairs
 from . import trajectory
 from .config import ConfigError, RunConfig, dump_config, load_config, validate
@@ -194,6 +195,13 @@ class Simulation:
         # end of the last accepted step, reused as the start of the next one
         self._cache = None
         self.solves = 0  # hydrodynamic solves done by this object
+        # the preconditioner kept across solves (fsd.model.reuse); its state is
+        # in the checkpoint like the warm start
+        self.reuse = None if cfg.model == "none" else PreconditionerReuse()
+        # (time, solution) of the state before the current one: the predictor's
+        # warm start is extrapolated from it (fsd.model.reuse.extrapolate)
+        self.trend = None
+        self._z_start = None
 
     def box(self, state: State) -> Box:
         return Box(self.L, state.tilt)
@@ -217,6 +225,27 @@ class Simulation:
         if self._cache is not None and self._cache[0] is state:
             return self._cache[2]
         return self.guess
+
+    def reuse_to_save(self, state: State) -> dict:
+        """The preconditioner schedule a resumed run needs, as arrays."""
+        if self.reuse is None:
+            return {}
+        if self._cache is not None and self._cache[0] is state:
+            return self.reuse.to_arrays(self._cache[3])
+        return self.reuse.to_arrays()
+
+    def load_reuse(self, arrays) -> None:
+        """Restore the schedule saved by ``reuse_to_save`` (factors rebuilt)."""
+        if self.reuse is None:
+            return
+        cfg = self.cfg
+
+        def rebuild(x, box):
+            return rebuild_preconditioner(
+                x, box, model=cfg.model, tol=cfg.tolerance, threads=self.threads
+            )
+
+        self.reuse.from_arrays(arrays, rebuild)
 
     # -- one evaluation ------------------------------------------------------
 
@@ -253,6 +282,7 @@ class Simulation:
                 pair_stress=pf.virial,
                 guess=self.guess,
                 threads=self.threads,
+                reuse=self.reuse,
             )
         except SolverError as err:
             raise RunError(
@@ -301,6 +331,7 @@ class Simulation:
         t_new = step * dt  # fixed steps: the time is step * dt, as in the paper
         if cfg.integrator == "heun":
             x, xu, p, new_box, _ = self._heun(state, ev, noise, dt, step, t_new)
+            self.trend = (state.time, self._z_start)
         else:
             x, xu, p = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)
             xu = xu + self._unwrap_shift(state) * dt
@@ -330,6 +361,9 @@ class Simulation:
         """Predictor–corrector from ``state``; returns x, xu, p, box, error estimate."""
         gd = self.cfg.shear_rate
         new_box = Box(self.L, state.tilt + gd * dt)
+        self._z_start = self.guess  # the solution at `state`
+        if self.trend is not None:
+            self.guess = extrapolate(self.guess, self.trend[1], dt / (state.time - self.trend[0]))
         # Euler predictor, wrapped into the box of the predicted time
         xp = state.x + ev["U"] * dt
         self._check_positions(xp, step, t_new)
@@ -372,6 +406,7 @@ class Simulation:
                 h_try, t_new = h, state.time + h
             noise = rotational_noise(state.rng, n, self.d_r, h_try)
             g0 = self.guess
+            r0 = None if self.reuse is None else self.reuse.snapshot()
             try:
                 try:
                     x, xu, p, new_box, err = self._heun(state, ev, noise, h_try, step, t_new)
@@ -397,11 +432,14 @@ class Simulation:
                         state.retries + retries,
                     )
                     g_end = self.guess
+                    r_end = None if self.reuse is None else self.reuse.snapshot()
                     ev_new = self.evaluate(new, " at the end of the step")
                 except RunError as e:
                     raise _Rejected(e.cause) from None
             except _Rejected as rej:
                 self.guess = g0  # a rejected attempt leaves no trace in the warm start
+                if self.reuse is not None:  # nor in the preconditioner schedule
+                    self.reuse.restore(r0)
                 retries += 1
                 # routine error-estimate rejections at INFO, failures at WARNING
                 log.log(
@@ -437,7 +475,8 @@ class Simulation:
             if landing and h_try < h:
                 nxt = max(nxt, h)  # a step shortened to land on the grid keeps its size
             new.dt_next = min(a.dt_max, max(a.dt_min, nxt))
-            self._cache = (new, ev_new, g_end)
+            self._cache = (new, ev_new, g_end, r_end)
+            self.trend = (state.time, self._z_start)
             return new
 
 
@@ -554,6 +593,9 @@ class _Runner:
             n_segments=np.int64(n_segments),
             complete=np.bool_(complete),
             config=np.array(dump_config(self.cfg)),
+            **self.sim.reuse_to_save(state),
+            trend_time=np.float64(np.nan if self.sim.trend is None else self.sim.trend[0]),
+            trend=np.zeros(0) if self.sim.trend is None else self.sim.trend[1],
         )
 
     def _load_checkpoint(self):
@@ -582,7 +624,8 @@ class _Runner:
             )
             box = Box(z["L"], state.tilt)
             guess = z["guess"].copy() if z["guess"].size else None
-            return state, box, int(z["n_segments"]), bool(z["complete"]), guess
+            reuse = {k: z[k] for k in z.files if k.startswith(("reuse_", "trend"))}
+            return state, box, int(z["n_segments"]), bool(z["complete"]), guess, reuse
 
     def _segment(self, k: int) -> Path:
         return self.parts / f"segment_{k:06d}.npz"
@@ -590,7 +633,7 @@ class _Runner:
     def execute(self, resume: bool) -> Path:
         complete = False
         if resume and self.ckpt.exists():
-            state, box, n_seg, complete, guess = self._load_checkpoint()
+            state, box, n_seg, complete, guess, reuse = self._load_checkpoint()
             for stale in self.parts.glob(".*.tmp"):
                 stale.unlink()  # a write that was interrupted
             for seg in self.parts.glob("segment_*.npz"):
@@ -598,6 +641,9 @@ class _Runner:
                     seg.unlink()  # written after the checkpoint: redone below
             self.sim = Simulation(self.cfg, box, self.threads)
             self.sim.guess = guess
+            self.sim.load_reuse(reuse)
+            if reuse.get("trend") is not None and reuse["trend"].size:
+                self.sim.trend = (float(reuse["trend_time"]), reuse["trend"].copy())
         else:
             state, box = self._initial()  # may raise before anything is written
             if self.parts.exists():
