@@ -170,3 +170,43 @@ def test_adaptive_configuration_is_validated():
     with pytest.raises(ConfigError, match="adaptive.gap_fraction"):
         validate({**DENSE, "adaptive": {"gap_fraction": 2.0}})
     assert validate({**DENSE, "integrator": "heun"}).adaptive.max_retries == 8
+
+
+@pytest.mark.parametrize("integrator", ["heun", "adaptive"])
+def test_resume_inside_the_preconditioner_schedule_is_bitwise(tmp_path, integrator):
+    # the checkpoint falls between two builds of the kept preconditioner and
+    # after the warm-start trend is set: both must be rebuilt from it
+    cfg = {
+        **DENSE,
+        "N": 16,
+        "phi": 0.3,
+        "model": "fsd",
+        "integrator": integrator,
+        "dt": 0.002,
+        "t_end": 0.05,
+        "output": {"frame_every": 5, "series_every": 1, "checkpoint_every": 5},
+    }
+    ref = arrays(run(cfg, tmp_path / "ref.nc"))
+    real_advance = driver.Simulation.advance
+    seen = {}
+
+    def dying(self, state, ev):
+        if state.step == 13:
+            seen["builds"], seen["solves"] = self.reuse.builds, self.solves
+            raise KeyboardInterrupt
+        return real_advance(self, state, ev)
+
+    driver.Simulation.advance = dying
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run(cfg, tmp_path / "b.nc")
+    finally:
+        driver.Simulation.advance = real_advance
+    assert seen["builds"] < seen["solves"] / 2  # the preconditioner was kept
+    with np.load(tmp_path / "b.nc.parts" / "checkpoint.npz") as z:
+        assert int(z["step"]) == 10
+        assert 0 < int(z["reuse_age"]) < driver.PreconditionerReuse().every
+        assert z["trend"].size == 17 * cfg["N"]
+    got = arrays(run(cfg, tmp_path / "b.nc", resume=True))
+    for k in ref:
+        assert np.array_equal(ref[k], got[k]), k

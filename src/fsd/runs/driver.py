@@ -331,7 +331,7 @@ class Simulation:
         t_new = step * dt  # fixed steps: the time is step * dt, as in the paper
         if cfg.integrator == "heun":
             x, xu, p, new_box, _ = self._heun(state, ev, noise, dt, step, t_new)
-            self.trend = (state.time, self._z_start)
+            self._keep_trend(state)
         else:
             x, xu, p = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)
             xu = xu + self._unwrap_shift(state) * dt
@@ -341,6 +341,12 @@ class Simulation:
         return State(
             step, x, xu, p, new_box.tilt, state.rng, t_new, step, True, math.nan, dt, state.retries
         )
+
+    def _keep_trend(self, state: State) -> None:
+        """After an accepted Heun step from ``state``: its solution, for the next
+        predictor's extrapolated warm start."""
+        z = self._z_start
+        self.trend = None if z is None else (state.time, z)
 
     def _unwrap_shift(self, state: State):
         """Lab velocity at the unwrapped position minus that at the wrapped one.
@@ -476,7 +482,7 @@ class Simulation:
                 nxt = max(nxt, h)  # a step shortened to land on the grid keeps its size
             new.dt_next = min(a.dt_max, max(a.dt_min, nxt))
             self._cache = (new, ev_new, g_end, r_end)
-            self.trend = (state.time, self._z_start)
+            self._keep_trend(state)
             return new
 
 
