@@ -13,6 +13,7 @@ class PairForces:
     virial: np.ndarray  # (N,3,3) per-particle -1/2 sum_j r_ij F_ij
     min_gap: float  # smallest surface gap among the pairs searched (inf if none)
     closest: tuple  # (i, j) of the closest pair, or ()
+    pairs: object = None  # the PairList searched (gap < max(gap_cut, search))
 
 
 def repulsion(positions, box, F0: float, kappa: float, gap_cut: float, search: float = 0.25):
@@ -28,5 +29,6 @@ def repulsion(positions, box, F0: float, kappa: float, gap_cut: float, search: f
     )
     if len(pl):
         k = int(np.argmin(pl.r))
-        return PairForces(force, virial, float(pl.r[k] - 2.0), (int(pl.i[k]), int(pl.j[k])))
-    return PairForces(force, virial, float("inf"), ())
+        closest = (int(pl.i[k]), int(pl.j[k]))
+        return PairForces(force, virial, float(pl.r[k] - 2.0), closest, pl)
+    return PairForces(force, virial, float("inf"), (), pl)

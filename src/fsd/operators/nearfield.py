@@ -378,6 +378,12 @@ class NearField:
                 dFU, dFE, dSU, dSE,
             )  # fmt: skip
 
+        if indices.shape[0] < 2**31 - 1:
+            # scipy keeps int32 indices when they fit; handing it int32 spares the
+            # check and the copy of each of the four constructors (half their time
+            # at N = 128, where they were 3 % of a run's step)
+            indptr, indices = indptr.astype(np.int32), indices.astype(np.int32)
+
         def bsr(data, R, C):
             return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C), copy=False)
 

@@ -316,6 +316,7 @@ class Simulation:
             "Phi_ext": phi_ext,
             "gmres_iterations": sol.iterations,
             "min_gap": pf.min_gap,
+            "pairs": pf.pairs,
         }
 
     # -- steps ---------------------------------------------------------------
@@ -390,8 +391,13 @@ class Simulation:
         a = cfg.adaptive
         n = state.x.shape[0]
         box = self.box(state)
+        pl = ev.get("pairs")  # the repulsion's search of this state, if it reaches
+        if pl is None or pl.cutoff < 2.0 + GAP_RANGE:
+            pl = box.pairs(state.x, 2.0 + GAP_RANGE)
+        elif pl.cutoff > 2.0 + GAP_RANGE:
+            pl = pl.within(2.0 + GAP_RANGE)
         h_gap = approach_limited_step(
-            box.pairs(state.x, 2.0 + GAP_RANGE),
+            pl,
             ev["U"],
             cfg.shear_rate,
             float(self.L[1]),
