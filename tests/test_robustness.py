@@ -22,6 +22,9 @@ DENSE = dict(
     output={"frame_every": 50, "series_every": 10, "checkpoint_every": 100},
     seed=3,
 )
+#: the adaptive defaults before issue 18 (tight error control, small approach
+#: fraction): the retry tests below are about that regime, so they pin it
+TIGHT = {"dt_max": 0.05, "tolerance": 1e-3, "gap_fraction": 0.25}
 
 
 def arrays(path):
@@ -42,7 +45,7 @@ def test_adaptive_recovers_from_an_oversized_step_without_overlap(tmp_path, capl
         **DENSE,
         "integrator": "adaptive",
         "dt": 0.05,  # the first step: the same oversized step
-        "adaptive": {"dt_max": 0.05, "tolerance": 1e-3},
+        "adaptive": TIGHT,
         "output": {"frame_every": 1, "series_every": 1, "checkpoint_every": 4},
     }
     with caplog.at_level(logging.INFO, logger="fsd.runs.driver"):
@@ -82,7 +85,7 @@ def test_fixed_step_integrators_report_a_solver_failure(tmp_path, monkeypatch, i
 def test_adaptive_retries_a_solver_failure(tmp_path, monkeypatch, caplog):
     monkeypatch.setattr(driver, "solve", FailOnce(6))
     with caplog.at_level(logging.WARNING, logger="fsd.runs.driver"):
-        got = arrays(run({**DENSE, "integrator": "adaptive"}, tmp_path / "g.nc"))
+        got = arrays(run({**DENSE, "integrator": "adaptive", "adaptive": TIGHT}, tmp_path / "g.nc"))
     assert any("injected" in r.message and r.levelno == logging.WARNING for r in caplog.records)
     assert got["retries"].sum() >= 1
     assert got["sample_time"][-1] == pytest.approx(DENSE["t_end"], abs=1e-12)
@@ -100,7 +103,7 @@ def test_adaptive_gives_up_after_max_retries(tmp_path, monkeypatch):
         return real(*a, **kw) if calls["n"] == 1 else always()
 
     monkeypatch.setattr(driver, "solve", later)
-    cfg = {**DENSE, "integrator": "adaptive", "adaptive": {"max_retries": 3}}
+    cfg = {**DENSE, "integrator": "adaptive", "adaptive": {**TIGHT, "max_retries": 3}}
     with pytest.raises(RunError, match="failed 4 times.*injected"):
         run(cfg, tmp_path / "h.nc")
     assert calls["n"] == 1 + 4  # the first state, then one predictor solve per attempt
@@ -148,7 +151,7 @@ def test_adaptive_resume_with_retries_is_bitwise(tmp_path):
         **DENSE,
         "squirmer": {"B2": 0.2, "tau_r": 1.0},
         "integrator": "adaptive",
-        "adaptive": {"tolerance": 1e-3},
+        "adaptive": TIGHT,
         "output": {"frame_every": 20, "series_every": 10, "checkpoint_every": 30},
     }
     ref, got = interrupted_and_resumed(cfg, tmp_path, 40)

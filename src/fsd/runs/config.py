@@ -91,12 +91,15 @@ class Adaptive(_Strict):
     """
 
     dt_min: float = Field(1e-5, gt=0, allow_inf_nan=False, description="floor of the step")
-    dt_max: float = Field(0.05, gt=0, allow_inf_nan=False, description="ceiling of the step")
+    # defaults: the setting of the default workflow scenes, which the stability
+    # map measured stable and within two standard errors of Euler at 0.001
+    # (bench/README.md, "Stability map"; "Adaptive defaults" for the cost)
+    dt_max: float = Field(0.025, gt=0, allow_inf_nan=False, description="ceiling of the step")
     tolerance: float = Field(
-        1e-3, gt=0, allow_inf_nan=False, description="embedded error per step (a, radians)"
+        0.1, gt=0, allow_inf_nan=False, description="embedded error per step (a, radians)"
     )
     gap_fraction: float = Field(
-        0.25, gt=0, le=1.0, allow_inf_nan=False, description="largest approach / gap per step"
+        1.0, gt=0, le=1.0, allow_inf_nan=False, description="largest approach / gap per step"
     )
     max_retries: int = Field(8, ge=0, le=100, description="retries of one step before stopping")
 
