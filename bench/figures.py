@@ -9,7 +9,8 @@ with the note "no data" instead of an error.
 - ``fig_speed_accuracy(accuracy_csv, farfield_csv, stability_csv)``:
   ``bench_accuracy.py``, ``bench_farfield.py`` and ``stability_map.py``;
 - ``fig_scaling(solve_csv)``: ``bench_solve.py``;
-- ``fig_stability(stability_csv)``: ``stability_map.py``.
+- ``fig_stability(stability_csv)``: ``stability_map.py``;
+- ``fig_throughput(throughput_csv)``: ``throughput.py``.
 
 Command line (what the workflow's bench rules run)::
 
@@ -18,6 +19,7 @@ Command line (what the workflow's bench rules run)::
         --pdf results/figures/fig_speed_accuracy.pdf --png results/figures/fig_speed_accuracy.png
     python bench/figures.py scaling --solve results/bench/solve.csv --pdf … --png …
     python bench/figures.py stability --stability results/bench/stability.csv --pdf … --png …
+    python bench/figures.py throughput --throughput results/bench/throughput.csv --pdf … --png …
 """
 
 from __future__ import annotations
@@ -561,6 +563,61 @@ def fig_stability(stability_csv, *, pdf=None, png=None):
     return fig
 
 
+THROUGHPUT_STAGES = {  # share column -> (label, colour)
+    "share_solve": ("solve (GMRES)", "#4c72b0"),
+    "share_builds": ("operator builds", "#dd8452"),
+    "share_pairs": ("pair search", "#55a868"),
+    "share_driver": ("driver and output", "#8c8c8c"),
+}
+
+
+def fig_throughput(throughput_csv, *, pdf=None, png=None):
+    """Throughput of a run against a baseline revision (bench/throughput.py).
+
+    (a) simulated time per CPU-second of the working tree over the baseline's,
+    per case (scene, N, φ), with the issue's targets (2× at N = 128, 1.5× at
+    N = 1024) as ticks; (b) CPU milliseconds per particle and unit of
+    simulated time, split by stage (the cProfile'd run's shares), baseline (left bar) and working tree
+    (right bar) of each case.
+    """
+    df = read_csv(throughput_csv)
+    fig, (a, b) = S.figure(1, 2, size=(7.0, 2.8))
+    a.set_ylabel("speed-up (simulated time / CPU s)")
+    b.set_ylabel("CPU ms per particle-time unit")
+    if not _has(df, "scene", "N", "phi", "revision", "cpu_per_time", "ratio"):
+        for ax in (a, b):
+            S.note(ax, NO_DATA)
+        S.panel_labels((a, b))
+        S.save(fig, pdf, png)
+        return fig
+    new = df[df["revision"] == "working tree"].reset_index(drop=True)
+    old = df[df["revision"] != "working tree"].reset_index(drop=True)
+    labels = [f"{r.scene}\nN={int(r.N)}, φ={r.phi:g}" for r in new.itertuples()]
+    x = np.arange(len(new))
+    a.bar(x, _num(new, "ratio"), color="#4c72b0", width=0.6)
+    for k, r in enumerate(new.itertuples()):
+        target = 2.0 if r.N <= 128 else 1.5
+        a.plot([k - 0.35, k + 0.35], [target, target], color="k", lw=1.0, ls="--")
+    a.axhline(1.0, color="0.5", lw=0.8)
+    a.set_xticks(x, labels, fontsize=6)
+    a.plot([], [], color="k", lw=1.0, ls="--", label="target")
+    S.legend(a)
+    w = 0.38
+    for side, part in ((-w / 2, old), (w / 2, new)):
+        bottom = np.zeros(len(part))
+        for col, (lab, colour) in THROUGHPUT_STAGES.items():
+            share = _num(part, col) if col in part else np.zeros(len(part))
+            h = np.clip(np.nan_to_num(share), 0, 1) * _num(part, "cpu_per_time")
+            h = 1e3 * h / _num(part, "N")  # per particle: comparable across N
+            b.bar(x + side, h, w, bottom=bottom, color=colour, label=lab if side > 0 else None)
+            bottom += h
+    b.set_xticks(x, labels, fontsize=6)
+    S.legend(b)
+    S.panel_labels((a, b))
+    S.save(fig, pdf, png)
+    return fig
+
+
 # -- command line -------------------------------------------------------------------
 
 
@@ -577,6 +634,8 @@ def main(argv=None):
     p.add_argument("--fit-from", type=int, default=1024)
     p = sub.add_parser("stability")
     p.add_argument("--stability")
+    p = sub.add_parser("throughput")
+    p.add_argument("--throughput")
     for p in sub.choices.values():
         p.add_argument("--pdf")
         p.add_argument("--png")
@@ -588,6 +647,8 @@ def main(argv=None):
         )  # fmt: skip
     elif args.figure == "scaling":
         fig_scaling(args.solve, pdf=args.pdf, png=args.png, fit_from=args.fit_from)
+    elif args.figure == "throughput":
+        fig_throughput(args.throughput, pdf=args.pdf, png=args.png)
     else:
         fig_stability(args.stability, pdf=args.pdf, png=args.png)
     for path in (args.pdf, args.png):

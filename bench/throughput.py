@@ -309,7 +309,7 @@ def main(argv=None):
         return 0
     if args.quick:
         args.N, args.phis, args.scenes, args.repeats = [16], [0.1], ["shakers"], 1
-        args.t1, args.t2, args.t_end = 0.05, 0.1, 0.2
+        args.t1, args.t2, args.t_end = 0.05, 0.2, 0.2
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     rows = []

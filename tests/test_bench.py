@@ -287,6 +287,35 @@ def test_figures_from_missing_or_empty_inputs(tmp_path):
         _png_ok(tmp_path / name)
 
 
+def test_throughput_quick_runs_and_reports(tmp_path):
+    # the working tree as its own baseline: a check that the script runs, with
+    # the two revisions alternated in separate processes, not a measurement
+    _script(
+        "throughput.py", "--quick", "--baseline-src", REPO / "src", "--out", tmp_path / "tp",
+        cwd=tmp_path, timeout=400,
+    )  # fmt: skip
+    spec = importlib.util.spec_from_file_location("throughput", BENCH / "throughput.py")
+    tp = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tp)
+    cols, rows = _rows(tmp_path / "tp.csv")
+    assert cols == tp.COLUMNS and len(rows) == 2
+    base, new = ({k: float(v) for k, v in r.items() if k in tp.COLUMNS[5:]} for r in rows)
+    assert rows[1]["revision"] == "working tree"
+    for r in (base, new):
+        assert r["cpu_per_time"] > 0 and r["steps_per_time"] >= 1 / 0.025 - 1e-9
+        assert r["particle_time_per_cpu_s"] == pytest.approx(16 * r["time_per_cpu_s"])
+        assert r["applies_per_step"] >= 2  # the predictor and the corrector solve
+        assert r["floor_ratio"] > 1.0  # a step costs more than its far-field applies
+        # the split is a difference of two short profiled runs: noisy at this size
+        assert r["share_solve"] > 0 and math.isfinite(r["share_builds"])
+    assert new["ratio"] == pytest.approx(base["cpu_per_time"] / new["cpu_per_time"])
+    assert "| shakers | 16 | 0.1 |" in (tmp_path / "tp.md").read_text()
+    figures.fig_throughput(tmp_path / "tp.csv", png=tmp_path / "tp.png")
+    figures.fig_throughput(tmp_path / "missing.csv", png=tmp_path / "none.png")
+    _png_ok(tmp_path / "tp.png")
+    _png_ok(tmp_path / "none.png")
+
+
 # -- the workflow rules ---------------------------------------------------------------
 
 

@@ -113,3 +113,16 @@ def test_readme_run_configuration_is_valid_and_shows_the_defaults():
         assert getattr(cfg, key) == getattr(defaults, key), key
     for key in ("N", "phi", "model", "tolerance", "integrator", "dt", "t_end", "max_overlap"):
         assert getattr(cfg, key) == getattr(defaults, key), key
+
+
+def test_adaptive_first_step_defaults_to_dt_max():
+    # with dt = 1e-3 and a sample every step the adaptive step could never grow
+    c = validate({"integrator": "adaptive"})
+    assert c.dt == c.adaptive.dt_max == 0.025
+    assert c.adaptive.tolerance == 0.1 and c.adaptive.gap_fraction == 1.0
+    assert validate({"integrator": "adaptive", "adaptive": {"dt_max": 0.01}}).dt == 0.01
+    assert validate({"integrator": "adaptive", "t_end": 0.02}).dt == 0.02
+    assert validate({"integrator": "adaptive", "dt": 1e-3}).dt == 1e-3  # given: kept
+    assert validate({"integrator": "euler"}).dt == 1e-3
+    with pytest.raises(ConfigError, match="adaptive.dt_max"):
+        validate({"integrator": "adaptive", "adaptive": {"dt_max": "big"}})

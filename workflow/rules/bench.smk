@@ -6,6 +6,7 @@
 #                                                        # fig_scaling, fig_stability
 #   snakemake -j2 bench --config 'bench={quick: true}'   # tiny sizes: a check, not data
 #   snakemake -j2 bench_peers                            # JFSD comparison (installs JFSD, ~1 GB)
+#   snakemake -j1 fig_throughput                         # a run's throughput against main
 #
 # Each data rule runs its script (an input, so that editing it reruns the rule)
 # with NUMBA_NUM_THREADS and --threads from the rule's threads; the figure rules
@@ -29,6 +30,7 @@ BENCH_ARGS = {
             "--integrators euler,heun --dts 0.005,0.05",
         ),
         "peers": ("--sizes 256,1024,4096", "--sizes 64 --repeats 1"),
+        "throughput": ("", "--quick"),
     }.items()
 }
 
@@ -143,6 +145,49 @@ rule bench_peers:
         "NUMBA_NUM_THREADS={threads} OMP_NUM_THREADS={threads} '{params.python}' "
         "{input.script} --threads {threads} {params.args} > {log} 2>&1"
 
+
+rule bench_throughput:
+    """Throughput of a run against the merge-base with main (bench/throughput.py);
+    not part of `bench`: it checks out the baseline in a git worktree and runs one
+    thread per process, alternating the two revisions."""
+    input:
+        script="bench/throughput.py",
+    output:
+        csv="results/bench/throughput.csv",
+        md="results/bench/throughput.md",
+    log:
+        "results/logs/bench/throughput.log",
+    params:
+        python=PYTHON,
+        args=BENCH_ARGS["throughput"],
+        stem=lambda wc, output: output.csv.removesuffix(".csv"),
+    conda:
+        "../envs/fsd.yaml"
+    shell:
+        "'{params.python}' {input.script} {params.args} --out {params.stem} > {log} 2>&1"
+
+
+rule fig_throughput:
+    input:
+        code="bench/figures.py",
+        throughput="results/bench/throughput.csv",
+    output:
+        pdf="results/figures/fig_throughput.pdf",
+        png=report(
+            "results/figures/fig_throughput.png",
+            caption="../report/fig_throughput.rst",
+            category="Benchmarks",
+        ),
+    log:
+        "results/logs/figures/fig_throughput.log",
+    params:
+        python=PYTHON,
+    localrule: True
+    conda:
+        "../envs/fsd.yaml"
+    shell:
+        "'{params.python}' {input.code} throughput --throughput {input.throughput} "
+        "--pdf {output.pdf} --png {output.png} > {log} 2>&1"
 
 rule fig_speed_accuracy:
     input:

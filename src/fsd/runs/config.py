@@ -136,7 +136,8 @@ class RunConfig(_Strict):
         1e-3,
         gt=0,
         allow_inf_nan=False,
-        description="time step (adaptive: first step and unit of the output cadence)",
+        description="time step (adaptive: first step and unit of the output cadence; "
+        "default adaptive.dt_max)",
     )
     adaptive: Adaptive = Adaptive()
     t_end: float = Field(10.0, gt=0, allow_inf_nan=False, description="end time")
@@ -146,6 +147,30 @@ class RunConfig(_Strict):
         0.1, gt=0, allow_inf_nan=False, description="stop when a gap falls below -max_overlap"
     )
     seed: int = Field(1, ge=0, description="random seed (packing, orientations, noise)")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _adaptive_first_step(cls, data):
+        """``integrator: adaptive`` without ``dt``: dt (the first step and the
+        unit of the output cadence) is adaptive.dt_max, or t_end if shorter.
+        With dt = 1e-3, the default of the fixed steps, samples every step
+        would hold every adaptive step to 1e-3: Heun at the paper's step, twice
+        the cost of Euler (bench/README.md, "Adaptive defaults")."""
+        if not (isinstance(data, dict) and data.get("integrator") == "adaptive"):
+            return data
+        if "dt" in data:
+            return data
+        a = data.get("adaptive")
+        dt_max = (a or {}).get("dt_max") if isinstance(a, dict) else getattr(a, "dt_max", None)
+        if dt_max is None:
+            dt_max = Adaptive.model_fields["dt_max"].default
+        t_end = data.get("t_end", cls.model_fields["t_end"].default)
+        numbers = all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in (dt_max, t_end)
+        )
+        if not numbers:
+            return data  # the field errors say what is wrong
+        return {**data, "dt": float(min(dt_max, t_end))}
 
     @model_validator(mode="after")
     def _consistent(self):
