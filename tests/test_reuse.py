@@ -73,11 +73,12 @@ def test_schedule_rebuilds_by_count_growth_and_size(moved):
     solve(x1, box1, **args)  # a fourth solve: rebuilt
     assert reuse.builds == 2 and reuse.state.age == 1
     assert np.array_equal(reuse.state.x, x1) and reuse.state.tilt == box1.tilt
-    # iterations beyond ref + max(2, ref // 2) after the first two: rebuilt
-    reuse.restore(reuse.state.__class__(**{**reuse.state.__dict__, "age": 2, "first": 4}))
-    reuse.record(7)
-    assert reuse.factors(len(x0)) is None
-    reuse.restore(reuse.state.__class__(**{**reuse.state.__dict__, "age": 2, "last": 6}))
+    # after the first two solves, more than ref + 1 iterations: rebuilt
+    keep = reuse.state.__dict__
+    reuse.restore(reuse.state.__class__(**{**keep, "age": 2, "first": 4}))
+    reuse.record(6)
+    assert reuse.state.age == 3 and reuse.factors(len(x0)) is None
+    reuse.restore(reuse.state.__class__(**{**reuse.state.__dict__, "last": 5}))
     assert reuse.factors(len(x0)) is not None
     assert reuse.factors(len(x0) + 1) is None  # another particle number
     with pytest.raises(ValueError, match="every"):

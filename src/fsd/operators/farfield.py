@@ -202,6 +202,23 @@ def choose_xi(box, n: int, tol: float) -> float:
     return round(max(xi, xi_min), 3)
 
 
+# a run builds the far field at every solve in the same box: ξ and the PSE
+# parameters depend on the side lengths, not on the tilt, so they are computed
+# once (choose_xi alone was 7 % of a build at N = 128)
+@functools.lru_cache(maxsize=32)
+def _choose_xi_cached(L: tuple, n: int, tol: float) -> float:
+    from ..box import Box
+
+    return choose_xi(Box(L), n, tol)
+
+
+@functools.lru_cache(maxsize=32)
+def _parameters_cached(L: tuple, tol: float, xi: float) -> PSEParameters:
+    from ..box import Box
+
+    return PSEParameters.from_tolerance(Box(L), tol, xi)
+
+
 _PLANS: dict = {}
 
 
@@ -257,8 +274,8 @@ class FarFieldMobility:
         self.n = x.shape[0]
         self.threads = int(threads)
         if xi is None:
-            xi = choose_xi(box, self.n, tol)
-        self.params = p = PSEParameters.from_tolerance(box, tol, float(xi))
+            xi = _choose_xi_cached(tuple(float(v) for v in box.L), self.n, float(tol))
+        self.params = p = _parameters_cached(tuple(float(v) for v in box.L), float(tol), float(xi))
         self.table = real_space_table(p.xi, p.r_cut)
         pl = box.pairs(x, p.r_cut)
         self.pairs = pl

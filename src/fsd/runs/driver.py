@@ -96,7 +96,7 @@ from ..dynamics.integrators import (
     rotational_noise,
 )
 from ..dynamics.kinematics import imposed_flow
-from ..model.reuse import PreconditionerReuse, extrapolate
+from ..model.reuse import PreconditionerReuse, extrapolate, extrapolation_gain
 from ..model.solve import SolverError, check_model, rebuild_preconditioner, solve
 from ..tensors import to_pairs
 from . import trajectory
@@ -198,10 +198,12 @@ class Simulation:
         # the preconditioner kept across solves (fsd.model.reuse); its state is
         # in the checkpoint like the warm start
         self.reuse = None if cfg.model == "none" else PreconditionerReuse()
-        # (time, solution) of the state before the current one: the predictor's
-        # warm start is extrapolated from it (fsd.model.reuse.extrapolate)
+        # (time, solution, gain) of the state before the current one: the
+        # predictor's warm start is extrapolated from it with that gain
+        # (fsd.model.reuse.extrapolate, extrapolation_gain); in the checkpoint
         self.trend = None
         self._z_start = None
+        self._gain = None
 
     def box(self, state: State) -> Box:
         return Box(self.L, state.tilt)
@@ -347,7 +349,8 @@ class Simulation:
         """After an accepted Heun step from ``state``: its solution, for the next
         predictor's extrapolated warm start."""
         z = self._z_start
-        self.trend = None if z is None else (state.time, z)
+        gain = self._gain if self._gain is not None else 1.0
+        self.trend = None if z is None else (state.time, z, gain)
 
     def _unwrap_shift(self, state: State):
         """Lab velocity at the unwrapped position minus that at the wrapped one.
@@ -368,9 +371,12 @@ class Simulation:
         """Predictor–corrector from ``state``; returns x, xu, p, box, error estimate."""
         gd = self.cfg.shear_rate
         new_box = Box(self.L, state.tilt + gd * dt)
-        self._z_start = self.guess  # the solution at `state`
+        z = self._z_start = self.guess  # the solution at `state`
+        self._gain = None
         if self.trend is not None:
-            self.guess = extrapolate(self.guess, self.trend[1], dt / (state.time - self.trend[0]))
+            t0, z0, gain = self.trend
+            w = dt / (state.time - t0)
+            self.guess = extrapolate(z, z0, w, gain)
         # Euler predictor, wrapped into the box of the predicted time
         xp = state.x + ev["U"] * dt
         self._check_positions(xp, step, t_new)
@@ -378,6 +384,8 @@ class Simulation:
         pp = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)[2]
         pred = State(step, xpw, state.xu, pp, new_box.tilt, state.rng, t_new)
         ev1 = self.evaluate(pred, " in the predictor")
+        if self.trend is not None:  # how far to extrapolate next time
+            self._gain = extrapolation_gain(self.guess, z, z0, w)
         U1 = ev1["U"] + image_velocity_shift(xp, xpw, gd)
         x, xu, p = heun_corrector(
             state.x, state.xu, state.p, ev["U"], ev["Omega"], U1, ev1["Omega"], noise, dt
@@ -608,6 +616,7 @@ class _Runner:
             **self.sim.reuse_to_save(state),
             trend_time=np.float64(np.nan if self.sim.trend is None else self.sim.trend[0]),
             trend=np.zeros(0) if self.sim.trend is None else self.sim.trend[1],
+            trend_gain=np.float64(np.nan if self.sim.trend is None else self.sim.trend[2]),
         )
 
     def _load_checkpoint(self):
@@ -655,7 +664,8 @@ class _Runner:
             self.sim.guess = guess
             self.sim.load_reuse(reuse)
             if reuse.get("trend") is not None and reuse["trend"].size:
-                self.sim.trend = (float(reuse["trend_time"]), reuse["trend"].copy())
+                gain = float(reuse["trend_gain"]) if "trend_gain" in reuse else 1.0
+                self.sim.trend = (float(reuse["trend_time"]), reuse["trend"].copy(), gain)
         else:
             state, box = self._initial()  # may raise before anything is written
             if self.parts.exists():
