@@ -74,6 +74,7 @@ def test_schedule_rebuilds_by_count_growth_and_size(moved):
     assert reuse.builds == 2 and reuse.state.age == 1
     assert np.array_equal(reuse.state.x, x1) and reuse.state.tilt == box1.tilt
     # after the first two solves, more than ref + 1 iterations: rebuilt
+    reuse.every = 8
     keep = reuse.state.__dict__
     reuse.restore(reuse.state.__class__(**{**keep, "age": 2, "first": 4}))
     reuse.record(6)
