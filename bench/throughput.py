@@ -260,7 +260,10 @@ def measure(src: Path, cfg: dict, args, profile: bool, observables: bool) -> dic
 def cases(args):
     if args.observables:
         return [
-            (name, sq, gd, n, 0.4) for name, (sq, gd) in OBSERVABLE_CASES.items() for n in args.N
+            (name, sq, gd, n, 0.4)
+            for name, (sq, gd) in OBSERVABLE_CASES.items()
+            if name in args.cases
+            for n in args.N
         ]
     return [
         (scene, *SCENES[scene], n, phi)
@@ -298,6 +301,14 @@ def main(argv=None):
     ap.add_argument("--observables", action="store_true", help="the physics check instead")
     ap.add_argument("--t-end", type=float, default=20.0, help="--observables: run length")
     ap.add_argument("--skip", type=float, default=0.25, help="--observables: fraction discarded")
+    ap.add_argument("--seed", type=int, default=1, help="seed of the runs (packing, noise)")
+    ap.add_argument(
+        "--cases",
+        nargs="+",
+        default=list(OBSERVABLE_CASES),
+        choices=list(OBSERVABLE_CASES),
+        help="--observables: which cases",
+    )
     ap.add_argument("--quick", action="store_true", help="tiny sizes: a check that it runs")
     ap.add_argument("--out", default="results/bench/throughput", help="output stem")
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
@@ -340,7 +351,7 @@ def main(argv=None):
                 t1 = args.t1 if args.t1 is not None else (0.25 if n <= 256 else 0.1)
                 t2 = args.t2 if args.t2 is not None else (1.25 if n <= 256 else 0.35)
             a = argparse.Namespace(**{**vars(args), "t1": t1, "t2": t2})
-            cfg = run_config(n, phi, squirmer, gd, t2)
+            cfg = run_config(n, phi, squirmer, gd, t2, seed=args.seed)
             got = {"baseline": [], "working": []}
             for k in range(args.repeats):  # A B A B
                 for label in ("baseline", "working"):
@@ -406,7 +417,8 @@ def write(rows, out: Path, observables: bool):
                 if q not in base:
                     continue
                 se = math.hypot(base[q + "_se"], new[q + "_se"])
-                z = abs(new[q] - base[q]) / (2 * se) if se > 0 else float("inf")
+                same = new[q] == base[q]
+                z = abs(new[q] - base[q]) / (2 * se) if se > 0 else (0.0 if same else math.inf)
                 lines.append(
                     f"| {base['case']} | {base['N']} | {q} | {base[q]:.4g} ± {base[q + '_se']:.2g}"
                     f" | {new[q]:.4g} ± {new[q + '_se']:.2g} | {z:.2f} |"
