@@ -109,12 +109,17 @@ def test_adaptive_gives_up_after_max_retries(tmp_path, monkeypatch):
     assert calls["n"] == 1 + 4  # the first state, then one predictor solve per attempt
 
 
-def interrupted_and_resumed(cfg, tmp_path, stop_step):
+def interrupted_and_resumed(cfg, tmp_path, stop_step, at_stop=None, before_resume=None):
+    """The run uninterrupted and stopped at ``stop_step`` then resumed;
+    ``at_stop(sim)`` sees the stopped Simulation, ``before_resume()`` runs
+    between the stop and the resume."""
     ref = arrays(run(cfg, tmp_path / "ref.nc"))
     real_advance = driver.Simulation.advance
 
     def dying(self, state, ev):
         if state.step == stop_step:
+            if at_stop is not None:
+                at_stop(self)
             raise KeyboardInterrupt
         return real_advance(self, state, ev)
 
@@ -124,6 +129,8 @@ def interrupted_and_resumed(cfg, tmp_path, stop_step):
             run(cfg, tmp_path / "b.nc")
     finally:
         driver.Simulation.advance = real_advance
+    if before_resume is not None:
+        before_resume()
     got = arrays(run(cfg, tmp_path / "b.nc", resume=True))
     return ref, got
 
@@ -189,27 +196,18 @@ def test_resume_inside_the_preconditioner_schedule_is_bitwise(tmp_path, integrat
         "t_end": 0.05,
         "output": {"frame_every": 5, "series_every": 1, "checkpoint_every": 5},
     }
-    ref = arrays(run(cfg, tmp_path / "ref.nc"))
-    real_advance = driver.Simulation.advance
     seen = {}
 
-    def dying(self, state, ev):
-        if state.step == 13:
-            seen["builds"], seen["solves"] = self.reuse.builds, self.solves
-            raise KeyboardInterrupt
-        return real_advance(self, state, ev)
+    def at_stop(sim):
+        seen["builds"], seen["solves"] = sim.reuse.builds, sim.solves
 
-    driver.Simulation.advance = dying
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            run(cfg, tmp_path / "b.nc")
-    finally:
-        driver.Simulation.advance = real_advance
+    def checkpoint():
+        with np.load(tmp_path / "b.nc.parts" / "checkpoint.npz") as z:
+            assert int(z["step"]) == 10
+            assert 0 < int(z["reuse_age"]) < driver.PreconditionerReuse().every
+            assert z["trend"].size == 17 * cfg["N"] and 0 <= float(z["trend_gain"]) <= 1
+
+    ref, got = interrupted_and_resumed(cfg, tmp_path, 13, at_stop, checkpoint)
     assert seen["builds"] < seen["solves"] / 2  # the preconditioner was kept
-    with np.load(tmp_path / "b.nc.parts" / "checkpoint.npz") as z:
-        assert int(z["step"]) == 10
-        assert 0 < int(z["reuse_age"]) < driver.PreconditionerReuse().every
-        assert z["trend"].size == 17 * cfg["N"]
-    got = arrays(run(cfg, tmp_path / "b.nc", resume=True))
     for k in ref:
         assert np.array_equal(ref[k], got[k]), k
