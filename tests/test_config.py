@@ -169,3 +169,16 @@ def test_workflow_config_errors_name_the_fields_and_the_yaml_line(tmp_path):
         WorkflowConfigError, match=rf"{re.escape(str(p))} is not valid YAML at line 3"
     ):
         load_workflow_config(p)
+
+
+def test_adaptive_first_step_defaults_to_dt_max():
+    # with dt = 1e-3 and a sample every step the adaptive step could never grow
+    c = validate({"integrator": "adaptive"})
+    assert c.dt == c.adaptive.dt_max == 0.025
+    assert c.adaptive.tolerance == 0.1 and c.adaptive.gap_fraction == 1.0
+    assert validate({"integrator": "adaptive", "adaptive": {"dt_max": 0.01}}).dt == 0.01
+    assert validate({"integrator": "adaptive", "t_end": 0.02}).dt == 0.02
+    assert validate({"integrator": "adaptive", "dt": 1e-3}).dt == 1e-3  # given: kept
+    assert validate({"integrator": "euler"}).dt == 1e-3
+    with pytest.raises(ConfigError, match="adaptive.dt_max"):
+        validate({"integrator": "adaptive", "adaptive": {"dt_max": "big"}})

@@ -22,6 +22,9 @@ DENSE = dict(
     output={"frame_every": 50, "series_every": 10, "checkpoint_every": 100},
     seed=3,
 )
+#: the adaptive defaults before issue 18 (tight error control, small approach
+#: fraction): the retry tests below are about that regime, so they pin it
+TIGHT = {"dt_max": 0.05, "tolerance": 1e-3, "gap_fraction": 0.25}
 
 
 def arrays(path):
@@ -48,7 +51,7 @@ def test_adaptive_recovers_from_an_oversized_step_without_overlap(tmp_path, capl
         **DENSE,
         "integrator": "adaptive",
         "dt": 0.05,  # the first step: the same oversized step
-        "adaptive": {"dt_max": 0.05, "tolerance": 1e-3},
+        "adaptive": TIGHT,
         "output": {"frame_every": 1, "series_every": 1, "checkpoint_every": 4},
     }
     with caplog.at_level(logging.INFO, logger="fsd.runs.driver"):
@@ -100,7 +103,7 @@ def test_fixed_step_integrators_report_a_solver_failure(tmp_path, monkeypatch, i
 def test_adaptive_retries_a_solver_failure(tmp_path, monkeypatch, caplog):
     monkeypatch.setattr(driver, "solve", FailOnce(6))
     with caplog.at_level(logging.WARNING, logger="fsd.runs.driver"):
-        got = arrays(run({**DENSE, "integrator": "adaptive"}, tmp_path / "g.nc"))
+        got = arrays(run({**DENSE, "integrator": "adaptive", "adaptive": TIGHT}, tmp_path / "g.nc"))
     assert any("injected" in r.message and r.levelno == logging.WARNING for r in caplog.records)
     assert got["retries"].sum() >= 1
     assert got["sample_time"][-1] == pytest.approx(DENSE["t_end"], abs=1e-12)
@@ -118,18 +121,23 @@ def test_adaptive_gives_up_after_max_retries(tmp_path, monkeypatch):
         return real(*a, **kw) if calls["n"] == 1 else always()
 
     monkeypatch.setattr(driver, "solve", later)
-    cfg = {**DENSE, "integrator": "adaptive", "adaptive": {"max_retries": 3}}
+    cfg = {**DENSE, "integrator": "adaptive", "adaptive": {**TIGHT, "max_retries": 3}}
     with pytest.raises(RunError, match="failed 4 times.*injected"):
         run(cfg, tmp_path / "h.nc")
     assert calls["n"] == 1 + 4  # the first state, then one predictor solve per attempt
 
 
-def interrupted_and_resumed(cfg, tmp_path, stop_step):
+def interrupted_and_resumed(cfg, tmp_path, stop_step, at_stop=None, before_resume=None):
+    """The run uninterrupted and stopped at ``stop_step`` then resumed;
+    ``at_stop(sim)`` sees the stopped Simulation, ``before_resume()`` runs
+    between the stop and the resume."""
     ref = arrays(run(cfg, tmp_path / "ref.nc"))
     real_advance = driver.Simulation.advance
 
     def dying(self, state, ev):
         if state.step == stop_step:
+            if at_stop is not None:
+                at_stop(self)
             raise KeyboardInterrupt
         return real_advance(self, state, ev)
 
@@ -139,6 +147,8 @@ def interrupted_and_resumed(cfg, tmp_path, stop_step):
             run(cfg, tmp_path / "b.nc")
     finally:
         driver.Simulation.advance = real_advance
+    if before_resume is not None:
+        before_resume()
     got = arrays(run(cfg, tmp_path / "b.nc", resume=True))
     return ref, got
 
@@ -166,7 +176,7 @@ def test_adaptive_resume_with_retries_is_bitwise(tmp_path):
         **DENSE,
         "squirmer": {"B2": 0.2, "tau_r": 1.0},
         "integrator": "adaptive",
-        "adaptive": {"tolerance": 1e-3},
+        "adaptive": TIGHT,
         "output": {"frame_every": 20, "series_every": 10, "checkpoint_every": 30},
     }
     ref, got = interrupted_and_resumed(cfg, tmp_path, 40)
@@ -188,3 +198,34 @@ def test_adaptive_configuration_is_validated():
     with pytest.raises(ConfigError, match="adaptive.gap_fraction"):
         validate({**DENSE, "adaptive": {"gap_fraction": 2.0}})
     assert validate({**DENSE, "integrator": "heun"}).adaptive.max_retries == 8
+
+
+@pytest.mark.parametrize("integrator", ["heun", "adaptive"])
+def test_resume_inside_the_preconditioner_schedule_is_bitwise(tmp_path, integrator):
+    # the checkpoint falls between two builds of the kept preconditioner and
+    # after the warm-start trend is set: both must be rebuilt from it
+    cfg = {
+        **DENSE,
+        "N": 16,
+        "phi": 0.3,
+        "model": "fsd",
+        "integrator": integrator,
+        "dt": 0.002,
+        "t_end": 0.05,
+        "output": {"frame_every": 5, "series_every": 1, "checkpoint_every": 5},
+    }
+    seen = {}
+
+    def at_stop(sim):
+        seen["builds"], seen["solves"] = sim.reuse.builds, sim.solves
+
+    def checkpoint():
+        with np.load(tmp_path / "b.nc.parts" / "checkpoint.npz") as z:
+            assert int(z["step"]) == 10
+            assert 0 < int(z["reuse_age"]) < driver.PreconditionerReuse().every
+            assert z["trend"].size == 17 * cfg["N"] and 0 <= float(z["trend_gain"]) <= 1
+
+    ref, got = interrupted_and_resumed(cfg, tmp_path, 13, at_stop, checkpoint)
+    assert seen["builds"] < seen["solves"] / 2  # the preconditioner was kept
+    for k in ref:
+        assert np.array_equal(ref[k], got[k]), k

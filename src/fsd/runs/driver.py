@@ -113,7 +113,8 @@ from ..dynamics.integrators import (
     rotational_noise,
 )
 from ..dynamics.kinematics import imposed_flow
-from ..model.solve import SolverError, check_model, solve
+from ..model.reuse import PreconditionerReuse, extrapolate, extrapolation_gain
+from ..model.solve import SolverError, check_model, rebuild_preconditioner, solve
 from ..tensors import to_pairs
 from . import trajectory
 from .config import ConfigError, RunConfig, dump_config, load_config, validate
@@ -348,6 +349,15 @@ class Simulation:
         # end of the last accepted step, reused as the start of the next one
         self._cache = None
         self.solves = 0  # hydrodynamic solves done by this object
+        # the preconditioner kept across solves (fsd.model.reuse); its state is
+        # in the checkpoint like the warm start
+        self.reuse = None if cfg.model == "none" else PreconditionerReuse()
+        # (time, solution, gain) of the state before the current one: the
+        # predictor's warm start is extrapolated from it with that gain
+        # (fsd.model.reuse.extrapolate, extrapolation_gain); in the checkpoint
+        self.trend = None
+        self._z_start = None
+        self._gain = None
 
     def box(self, state: State) -> Box:
         return Box(self.L, state.tilt)
@@ -371,6 +381,27 @@ class Simulation:
         if self._cache is not None and self._cache[0] is state:
             return self._cache[2]
         return self.guess
+
+    def reuse_to_save(self, state: State) -> dict:
+        """The preconditioner schedule a resumed run needs, as arrays."""
+        if self.reuse is None:
+            return {}
+        if self._cache is not None and self._cache[0] is state:
+            return self.reuse.to_arrays(self._cache[3])
+        return self.reuse.to_arrays()
+
+    def load_reuse(self, arrays) -> None:
+        """Restore the schedule saved by ``reuse_to_save`` (factors rebuilt)."""
+        if self.reuse is None:
+            return
+        cfg = self.cfg
+
+        def rebuild(x, box):
+            return rebuild_preconditioner(
+                x, box, model=cfg.model, tol=cfg.tolerance, threads=self.threads
+            )
+
+        self.reuse.from_arrays(arrays, rebuild)
 
     # -- one evaluation ------------------------------------------------------
 
@@ -408,6 +439,7 @@ class Simulation:
                 pair_stress=pf.virial,
                 guess=self.guess,
                 threads=self.threads,
+                reuse=self.reuse,
             )
         except SolverError as err:
             raise RunError(
@@ -446,6 +478,7 @@ class Simulation:
             "Phi_ext": phi_ext,
             "gmres_iterations": sol.iterations,
             "min_gap": pf.min_gap,
+            "pairs": pf.pairs,
         }
 
     # -- steps ---------------------------------------------------------------
@@ -461,6 +494,7 @@ class Simulation:
         t_new = step * dt  # fixed steps: the time is step * dt, as in the paper
         if cfg.integrator == "heun":
             x, xu, p, new_box, _ = self._heun(state, ev, noise, dt, step, t_new)
+            self._keep_trend(state)
         else:
             x, xu, p = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)
             xu = xu + self._unwrap_shift(state) * dt
@@ -470,6 +504,13 @@ class Simulation:
         return State(
             step, x, xu, p, new_box.tilt, state.rng, t_new, step, True, math.nan, dt, state.retries
         )
+
+    def _keep_trend(self, state: State) -> None:
+        """After an accepted Heun step from ``state``: its solution, for the next
+        predictor's extrapolated warm start."""
+        z = self._z_start
+        gain = self._gain if self._gain is not None else 1.0
+        self.trend = None if z is None else (state.time, z, gain)
 
     def _unwrap_shift(self, state: State):
         """Lab velocity at the unwrapped position minus that at the wrapped one.
@@ -492,6 +533,12 @@ class Simulation:
         """Predictor–corrector from ``state``; returns x, xu, p, box, error estimate."""
         gd = self.cfg.shear_rate
         new_box = Box(self.L, state.tilt + gd * dt)
+        z = self._z_start = self.guess  # the solution at `state`
+        self._gain = None
+        if self.trend is not None:
+            t0, z0, gain = self.trend
+            w = dt / (state.time - t0)
+            self.guess = extrapolate(z, z0, w, gain)
         # Euler predictor, wrapped into the box of the predicted time
         xp = state.x + ev["U"] * dt
         self._check_positions(xp, step, t_new)
@@ -499,6 +546,8 @@ class Simulation:
         pp = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)[2]
         pred = State(step, xpw, state.xu, pp, new_box.tilt, state.rng, t_new)
         ev1 = self.evaluate(pred, " in the predictor")
+        if self.trend is not None:  # how far to extrapolate next time
+            self._gain = extrapolation_gain(self.guess, z, z0, w)
         U1 = ev1["U"] + image_velocity_shift(xp, xpw, gd)
         x, xu, p = heun_corrector(
             state.x, state.xu, state.p, ev["U"], ev["Omega"], U1, ev1["Omega"], noise, dt
@@ -512,8 +561,13 @@ class Simulation:
         a = cfg.adaptive
         n = state.x.shape[0]
         box = self.box(state)
+        pl = ev.get("pairs")  # the repulsion's search of this state, if it reaches
+        if pl is None or pl.cutoff < 2.0 + GAP_RANGE:
+            pl = box.pairs(state.x, 2.0 + GAP_RANGE)
+        elif pl.cutoff > 2.0 + GAP_RANGE:
+            pl = pl.within(2.0 + GAP_RANGE)
         h_gap = approach_limited_step(
-            box.pairs(state.x, 2.0 + GAP_RANGE),
+            pl,
             ev["U"],
             cfg.shear_rate,
             float(self.L[1]),
@@ -534,6 +588,7 @@ class Simulation:
                 h_try, t_new = h, state.time + h
             noise = rotational_noise(state.rng, n, self.d_r, h_try)
             g0 = self.guess
+            r0 = None if self.reuse is None else self.reuse.snapshot()
             try:
                 try:
                     x, xu, p, new_box, err = self._heun(state, ev, noise, h_try, step, t_new)
@@ -559,11 +614,14 @@ class Simulation:
                         state.retries + retries,
                     )
                     g_end = self.guess
+                    r_end = None if self.reuse is None else self.reuse.snapshot()
                     ev_new = self.evaluate(new, " at the end of the step")
                 except RunError as e:
                     raise _Rejected(e.cause, kind=e.kind) from None
             except _Rejected as rej:
                 self.guess = g0  # a rejected attempt leaves no trace in the warm start
+                if self.reuse is not None:  # nor in the preconditioner schedule
+                    self.reuse.restore(r0)
                 retries += 1
                 # routine error-estimate rejections at INFO, failures at WARNING
                 log.log(
@@ -600,7 +658,8 @@ class Simulation:
             if landing and h_try < h:
                 nxt = max(nxt, h)  # a step shortened to land on the grid keeps its size
             new.dt_next = min(a.dt_max, max(a.dt_min, nxt))
-            self._cache = (new, ev_new, g_end)
+            self._cache = (new, ev_new, g_end, r_end)
+            self._keep_trend(state)
             return new
 
 
@@ -764,6 +823,10 @@ class _Runner:
             complete=np.bool_(complete),
             failure=np.array(json.dumps(failure)),
             config=np.array(dump_config(self.cfg)),
+            **self.sim.reuse_to_save(state),
+            trend_time=np.float64(np.nan if self.sim.trend is None else self.sim.trend[0]),
+            trend=np.zeros(0) if self.sim.trend is None else self.sim.trend[1],
+            trend_gain=np.float64(np.nan if self.sim.trend is None else self.sim.trend[2]),
         )
 
     def _load_checkpoint(self, path: Path):
@@ -796,7 +859,8 @@ class _Runner:
                 box = Box(z["L"], state.tilt)
                 guess = z["guess"].copy() if z["guess"].size else None
                 failure = json.loads(str(z["failure"])) if "failure" in z.files else None
-                return state, box, int(z["n_segments"]), bool(z["complete"]), failure, guess
+                reuse = {k: z[k] for k in z.files if k.startswith(("reuse_", "trend"))}
+                return state, box, int(z["n_segments"]), bool(z["complete"]), failure, guess, reuse
         except ConfigError:
             raise
         except _UNREADABLE as err:
@@ -861,7 +925,7 @@ class _Runner:
         failure = None
         point = self._resume_point() if resume and self.parts.exists() else None
         if point is not None:
-            state, box, n_seg, complete, failure, guess = point
+            state, box, n_seg, complete, failure, guess, reuse = point
             for stale in self.parts.glob(".*.tmp"):
                 stale.unlink()  # a write that was interrupted
             for seg in self.parts.glob("segment_*.npz"):
@@ -869,6 +933,10 @@ class _Runner:
                     seg.unlink()  # written after the checkpoint: redone below
             self.sim = Simulation(self.cfg, box, self.threads)
             self.sim.guess = guess
+            self.sim.load_reuse(reuse)
+            if reuse.get("trend") is not None and reuse["trend"].size:
+                gain = float(reuse["trend_gain"]) if "trend_gain" in reuse else 1.0
+                self.sim.trend = (float(reuse["trend_time"]), reuse["trend"].copy(), gain)
         else:
             state, box = self._initial()  # may raise before anything is written
             if self.parts.exists():
