@@ -44,7 +44,7 @@ S_MARGIN = 3.0
 TILE = 8
 #: With threads > 1, the stages whose threads do not pay off on small problems
 #: stay serial (measured stage by stage on the 2-core machine of bench/README.md,
-#: φ = 0.3, ε = 1e-3; its "sixth session" list): FFTW on one thread for grids of at
+#: φ = 0.3, ε = 1e-3; its list of measurement round 6): FFTW on one thread for grids of at
 #: most this many nodes (two threads took 0.43 against 0.27 ms per FFT pair on
 #: the 20×24×20 grid of N = 256, and were ahead from 24×27×24, N = 512, on) ...
 FFT_SERIAL_MAX_NODES = 12_000
