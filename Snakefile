@@ -13,9 +13,13 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/reduce.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/bench.smk"
+include: "workflow/rules/claims.smk"
 
 
 rule all:
     default_target: True
     input:
         expand("results/figures/{fig}.{ext}", fig=CFG.figures, ext=("pdf", "png")),
+        "results/claims/claims.csv",
+        "results/claims/claims.md",
+        expand("results/figures/fig_claims.{ext}", ext=("pdf", "png")),

@@ -155,7 +155,7 @@ rule fig_speed_accuracy:
         png=report(
             "results/figures/fig_speed_accuracy.png",
             caption="../report/fig_speed_accuracy.rst",
-            category="Benchmarks",
+            category="Performance",
         ),
     log:
         "results/logs/figures/fig_speed_accuracy.log",
@@ -179,7 +179,7 @@ rule fig_scaling:
         png=report(
             "results/figures/fig_scaling.png",
             caption="../report/fig_scaling.rst",
-            category="Benchmarks",
+            category="Performance",
         ),
     log:
         "results/logs/figures/fig_scaling.log",
@@ -202,7 +202,7 @@ rule fig_stability:
         png=report(
             "results/figures/fig_stability.png",
             caption="../report/fig_stability.rst",
-            category="Benchmarks",
+            category="Performance",
         ),
     log:
         "results/logs/figures/fig_stability.log",

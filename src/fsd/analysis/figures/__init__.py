@@ -21,6 +21,7 @@ FIGURE_FUNCTIONS = (
     "fig_adf_shear",
     "fig_map_ori_r",
     "fig_eta_N",
+    "fig_claims",  # not a paper figure: the verdicts of fsd.analysis.claims
 )
 
 

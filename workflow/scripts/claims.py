@@ -1,0 +1,23 @@
+"""Thin wrapper: the verdict of every claim of the paper (fsd.analysis.claims.run_claims)."""
+
+from fsd.analysis.claims import run_claims
+from fsd.analysis.figures.data import log_to
+from fsd.workflow_config import load_workflow_config
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with log_to(sm.log[0]):
+    tables = {}
+    for key, path in sm.input.items():
+        if "__" in key:
+            fig, kind = key.split("__", 1)
+            tables.setdefault(fig, {})[kind] = path
+    df = run_claims(
+        tables,
+        list(sm.input.run_scalars),
+        list(sm.input.snaps),
+        load_workflow_config(dict(sm.config)),
+        sm.params.benchmarks,
+        sm.output.csv,
+        sm.output.md,
+    )
+    print(df["verdict"].value_counts().to_string())
