@@ -220,5 +220,5 @@ def test_markdown_and_figure_from_the_claims_table(tmp_path):
     assert "## fig:phi-edi0 (fig_phi_edi0)" in md and "phi_edi0.enhanced" in md
     assert f"no data: {int((df['verdict'] == 'no data').sum())}" in md
     png = tmp_path / "fig_claims.png"
-    fig_claims(df, png=png)
+    fig_claims(df[df["figure"].isin(["fig_phi_edi0", "fig_eta_N"])], png=png)  # drawing is slow
     assert png.stat().st_size > 5000

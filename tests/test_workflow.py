@@ -70,7 +70,10 @@ def test_dry_run_builds_expected_jobs(wf, name):
     figs = cfg.get("figures", list(FIGURES))
     for fig in figs:
         assert stats[fig] == 1, fig
+    assert stats["claims"] == 1 and stats["fig_claims"] == 1  # the verdicts are in `all`
     assert set(stats) - set(figs) <= {
+        "claims",
+        "fig_claims",
         "simulate",
         "run_config",
         "reduce_run",
@@ -304,10 +307,33 @@ def test_ci_workflow_end_to_end(tmp_path):
     res = _snakemake(wf, "-j2", "--configfile", "config/ci.yaml", timeout=1800)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
-    for fig in cfg.get("figures", list(FIGURES)):
+    for fig in [*cfg.get("figures", list(FIGURES)), "fig_claims"]:
         for ext in ("pdf", "png"):
             f = wf / "results" / "figures" / f"{fig}.{ext}"
             assert f.exists() and f.stat().st_size > 1000, f
+    import pandas as pd
+
+    from fsd.analysis.claims import CLAIMS, VERDICTS
+
+    claims = pd.read_csv(wf / "results" / "claims" / "claims.csv")
+    assert list(claims["id"]) == [c.id for c in CLAIMS]
+    assert set(claims["verdict"]) <= set(VERDICTS)
+    assert (wf / "results" / "claims" / "claims.md").read_text().startswith("# Claims")
+    res = _snakemake(wf, "--report", "report.html", "--configfile", "config/ci.yaml")
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "fig_claims.png" in (wf / "report.html").read_text()
+
+
+def test_claims_figure_is_first_in_the_report():
+    """The report lists its categories alphabetically (Snakemake's HTML menu sorts them):
+    the verdicts' category must sort before every other one."""
+    cats = set()
+    for smk in (REPO / "workflow" / "rules").glob("*.smk"):
+        cats |= set(re.findall(r'category="([^"]+)"', smk.read_text()))
+    assert "Claims" in cats
+    assert sorted(cats, key=str.casefold)[0] == "Claims", sorted(cats)
+    text = (REPO / "workflow" / "rules" / "claims.smk").read_text()
+    assert 'caption="../report/fig_claims.rst", category="Claims"' in text
 
 
 # -- every plotting function, in process ------------------------------------------
@@ -335,11 +361,13 @@ def test_every_figure_draws_from_short_runs(tmp_path):
         run(rc, nc, threads=1, progress=False)
         t = root / "tables" / "runs" / name
         D.reduce_run(nc, t / "scalars.csv", t / "samples.csv", t / "frames.csv", groups=4)
+    tables, run_scalars, snaps = {}, set(), []
     for fig in cfg.figures:
         kw = {}
         for kind, names in figure_inputs(cfg, fig).items():
+            run_scalars.update(root / "tables" / "runs" / n / "scalars.csv" for n in names)
             if kind == "runs":
-                kw["runs"] = [str(root / "runs" / f"{n}.nc") for n in names]
+                kw["runs"] = snaps = [str(root / "runs" / f"{n}.nc") for n in names]
                 continue
             if kind in CURVES:
                 for n in names:
@@ -351,7 +379,15 @@ def test_every_figure_draws_from_short_runs(tmp_path):
             paths = [root / "tables" / "runs" / n / f"{kind}.csv" for n in names]
             out = root / "tables" / fig / f"{kind}.csv"
             (D.merge_scalars if kind == "scalars" else D.merge_long)(paths, out)
-            kw[kind] = str(out)
+            kw[kind] = tables.setdefault(fig, {})[kind] = str(out)
         png = root / "figures" / f"{fig}.png"
         getattr(F, fig)(**kw, pdf=None, png=png)
         assert png.stat().st_size > 1000, fig
+    # the verdicts of every claim from the same tables (no benchmark files: no cost)
+    from fsd.analysis.claims import CLAIMS, VERDICTS, run_claims
+
+    csv, md = root / "claims" / "claims.csv", root / "claims" / "claims.md"
+    df = run_claims(tables, sorted(run_scalars), snaps, cfg, root / "benchmarks", csv, md)
+    assert list(df["id"]) == [c.id for c in CLAIMS] and set(df["verdict"]) <= set(VERDICTS)
+    assert (df["verdict"] != "no data").sum() >= 10, df[["id", "verdict", "note"]]
+    F.fig_claims(csv, png=root / "figures" / "fig_claims.png")

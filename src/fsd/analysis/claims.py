@@ -95,6 +95,16 @@ def point_name(row) -> str:
     )
 
 
+_POINT_KEYS = ["N", "phi", "B1", "B2", "shear_rate", "tau_r", "seed"]
+
+
+def _with_point_names(df: pd.DataFrame) -> pd.DataFrame:
+    """df with a column ``_run`` (the point name), computed once per run (long tables are big)."""
+    uniq = df[_POINT_KEYS].drop_duplicates()
+    uniq = uniq.assign(_run=[point_name(r) for _, r in uniq.iterrows()])
+    return df.merge(uniq, on=_POINT_KEYS, how="left").copy()  # copy: one block per dtype
+
+
 @dataclass
 class Evidence:
     """One tested number: ``margin`` (> 0 on the claim's side) ± ``err``.
@@ -159,8 +169,7 @@ class ClaimData:
         self.tables = {}
         bad = set()
         if runs is not None and len(runs):
-            runs = runs.copy()
-            runs["_run"] = [point_name(r) for _, r in runs.iterrows()]
+            runs = _with_point_names(runs)
             if "status" in runs.columns:
                 bad = set(runs.loc[runs["status"].astype(str) != "complete", "_run"])
                 runs = runs[~runs["_run"].isin(bad)]
@@ -176,8 +185,7 @@ class ClaimData:
             for kind, df in kinds.items():
                 if df is None or not len(df):
                     continue
-                df = df.copy()
-                df["_run"] = [point_name(r) for _, r in df.iterrows()]
+                df = _with_point_names(df)
                 fail = df["_run"].isin(bad)
                 if "status" in df.columns:
                     fail |= df["status"].astype(str) != "complete"
@@ -308,9 +316,9 @@ def _value_test(v, e, target, tol, where, runs, quantity=None):
     return _ev(v, tol - abs(v - target), e, where, runs, tol, quantity)
 
 
-def _need(evs):
+def _need(evs, why="no parameter point in the claim's range"):
     if not evs:
-        raise NoData("no parameter point in the claim's range")
+        raise NoData(why)
     return evs
 
 
@@ -431,7 +439,8 @@ def _Pe_edi_rest(d):
             for _, r in s.iterrows()
             for v, e in [_v(r, q)]
             if np.isfinite(v)
-        ]
+        ],
+        "no point at Pe < 1",
     )
 
 
@@ -712,7 +721,7 @@ def _nsd_small(kind):
                     out.append(
                         _value_test(v, e, 0.0, 0.05, where.replace(", ℓ_p=nan", ""), r["_runs"], q)
                     )
-        return _need(out)
+        return _need(out, "no point at Pe ≤ 10")
 
     return compute
 
@@ -727,7 +736,7 @@ def _nsd_negative(kind, q):
             if np.isfinite(v):
                 where = f"φ={r['phi']:g}, B2={r['B2']:g}, ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}"
                 out.append(_ev(v, -v, e, where.replace(", ℓ_p=nan", ""), r["_runs"], None, q))
-        return _need(out)
+        return _need(out, "no point at Pe ≥ 100")
 
     return compute
 
@@ -773,7 +782,8 @@ def _pxpy_sign(sign):
                 for _, r in s.iterrows()
                 for v, e in [_v(r, "pxpy")]
                 if np.isfinite(v)
-            ]
+            ],
+            "no point at 1 ≤ Pe ≤ 10",
         )
 
     return compute
@@ -796,7 +806,8 @@ def _pxpy_zero(d):
             for _, r in s.iterrows()
             for v, e in [_v(r, "pxpy")]
             if np.isfinite(v)
-        ]
+        ],
+        "no point at 10 < Pe ≤ 100",
     )
 
 
@@ -912,7 +923,7 @@ def _map_ori(sign):
                     "nematic",
                 )
             )
-        return _need(out)
+        return _need(out, "no run at 10 < Pe ≤ 100 (Pe from the shaker scalar tables)")
 
     return compute
 
@@ -1189,7 +1200,7 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "snaps.dissipation_rises",
         "fig_snaps",
-        "The snapshots darken with φ: at γ̇ = 0.1 (B2 = 0.2) the mean per-particle dissipation "
+        "The snapshots darken with φ: at their γ̇ (0.1 in the paper, B2 = 0.2) the mean per-particle dissipation "
         "S:(E_s+E∞), relative to an isolated shaker, is larger at φ = 40 % than at 10 %",
         "inequality",
         _snaps,
@@ -1803,6 +1814,10 @@ def _fmt(x, spec=".3g"):
 def claims_markdown(df: pd.DataFrame, title: str = "Claims of the paper and their verdicts") -> str:
     """The verdict table as Markdown, grouped by figure, with the counts and the assumptions."""
     counts = df["verdict"].value_counts()
+
+    def cell(x):
+        return str(x).replace("|", "\\|")
+
     lines = [
         f"# {title}",
         "",
@@ -1837,9 +1852,15 @@ def claims_markdown(df: pd.DataFrame, title: str = "Claims of the paper and thei
             at = r["where"] or r["note"]
             if r["where"] and r["note"]:
                 at += f" ({r['note']})"
-            lines.append(
-                f"| **{r['id']}**: {r['statement']} | {r['verdict']} | {_fmt(r['z'], '.2f')} | {stat} | {at} | {cost} |"
-            )
+            cells = [
+                f"**{r['id']}**: {r['statement']}",
+                r["verdict"],
+                _fmt(r["z"], ".2f"),
+                stat,
+                at,
+                cost,
+            ]
+            lines.append("| " + " | ".join(cell(c) for c in cells) + " |")
         lines.append("")
     return "\n".join(lines)
 

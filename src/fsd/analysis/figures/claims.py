@@ -68,12 +68,13 @@ def fig_claims(claims, pdf=None, png=None):
                 if k < len(df):
                     ax.axhline(bottom, color="0.75", lw=0.4)
                 ax.text(
-                    Z_CLIP * 1.05,
+                    1.01,
                     0.5 * (top + bottom),
                     figs[start],
                     fontsize=5.5,
                     va="center",
                     ha="left",
+                    transform=ax.get_yaxis_transform(),
                 )
                 start = k
     ax.set_xlim(-Z_CLIP * 1.05, Z_CLIP * 1.05)
