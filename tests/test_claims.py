@@ -205,10 +205,11 @@ def test_cost_to_decide_counts_each_run_once_at_its_largest_factor():
     # the paper's effect already resolved by the current error: no cost, and it says why
     ev = [K.Evidence(0.0, 0.0, 0.01, "p", ("a",), effect=0.2)]
     assert K.cost_to_decide(ev, data, costs)["cpu_hours"] == 0.0
-    assert (
-        "no effect size"
-        in K.cost_to_decide([K.Evidence(0, 0, 1, "p", ("a",))], data, costs)["change"]
-    )
+    # no size from the paper: the measured margin if it exceeds its error, else none
+    c = K.cost_to_decide([K.Evidence(0.1, 0.1, 0.1, "p", ("a",))], data, costs)
+    assert c["factor"] == pytest.approx(4.0) and "as measured" in c["change"]
+    c = K.cost_to_decide([K.Evidence(0.0, 0.05, 0.1, "p", ("a",))], data, costs)
+    assert "no effect size" in c["change"] and math.isnan(c["cpu_hours"])
 
 
 def test_markdown_and_figure_from_the_claims_table(tmp_path):

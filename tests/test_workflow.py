@@ -12,6 +12,7 @@ minutes on a loaded 2-core machine) runs only with ``FSD_WORKFLOW_E2E=1``.
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import re
 
@@ -321,7 +322,11 @@ def test_ci_workflow_end_to_end(tmp_path):
     assert (wf / "results" / "claims" / "claims.md").read_text().startswith("# Claims")
     res = _snakemake(wf, "--report", "report.html", "--configfile", "config/ci.yaml")
     assert res.returncode == 0, res.stderr[-2000:]
-    assert "fig_claims.png" in (wf / "report.html").read_text()
+    html = (wf / "report.html").read_text()
+    cats = json.loads(re.search(r"var categories = (\{.*?\});", html).group(1))
+    # the report's menu lists categories sorted by name: the verdicts come first
+    assert sorted(cats, key=str.casefold)[0] == "Claims"
+    assert cats["Claims"]["Other"] == ["results/figures/fig_claims.png"]
 
 
 def test_claims_figure_is_first_in_the_report():

@@ -1692,7 +1692,8 @@ def cost_to_decide(evidence, data: ClaimData, costs: dict) -> dict:
     """CPU-hours and the change that would bring each undecided point to 2σ at the paper's effect.
 
     For each point with |z| < 2 and an effect size E (the margin the paper's
-    effect would give), the error must fall to E/2: a factor f =
+    effect would give; where the paper gives no size, the measured margin if it
+    exceeds its error), the error must fall to E/2: a factor f =
     (err/(E/2))² more steady sample (:func:`samples_factor`).  Each run
     behind such a point is lengthened to t0 + f·(t_end − t0)
     (:func:`extended_t_end`), at a cost proportional to t_end; the extra
@@ -1700,11 +1701,14 @@ def cost_to_decide(evidence, data: ClaimData, costs: dict) -> dict:
     ``costs`` maps point name → :class:`RunCost`.
     """
     need: dict[str, float] = {}
-    effects = []
+    effects, measured = [], False
     for e in evidence:
-        if e.effect is None or not np.isfinite(e.effect) or e.effect == 0 or abs(e.z) >= Z_DECIDE:
+        if not abs(e.z) < Z_DECIDE:
             continue
-        f = samples_factor(e.err, abs(e.effect) / Z_DECIDE)
+        size = e.effect
+        if size is None and abs(e.margin) >= e.err:
+            size, measured = abs(e.margin), True  # the paper gives no size: as measured here
+        f = samples_factor(e.err, abs(size) / Z_DECIDE) if size else math.nan
         if not np.isfinite(f):
             continue
         effects.append(e)
@@ -1714,7 +1718,7 @@ def cost_to_decide(evidence, data: ClaimData, costs: dict) -> dict:
         return {
             "factor": math.nan,
             "cpu_hours": math.nan,
-            "change": "no effect size (the paper gives none)",
+            "change": "no effect size (none in the paper, none above its error here)",
         }
     fmax = max(need.values())
     if fmax <= 1.0:
@@ -1751,6 +1755,8 @@ def cost_to_decide(evidence, data: ClaimData, costs: dict) -> dict:
     )
     if missing:
         change += f"; {missing} runs without a benchmark file not counted"
+    if measured:
+        change += "; effect size as measured here (the paper gives none)"
     return {"factor": fmax, "cpu_hours": extra / 3600.0, "change": change}
 
 
