@@ -60,6 +60,7 @@ __all__ = [
     "cost_to_decide",
     "evaluate",
     "claims_markdown",
+    "claims_inputs",
     "run_claims",
 ]
 
@@ -1887,6 +1888,26 @@ def run_costs(cfg, bench_dir) -> dict:
         if run.point in out and np.isfinite(out[run.point].cpu_s):
             continue
         out[run.point] = RunCost(cpu, float(rc["t_end"]), int(run.N), seeds)
+    return out
+
+
+def claims_inputs(cfg) -> dict:
+    """Inputs of the workflow rule ``claims``: this module (``code``), the merged tables of
+    every configured figure (``<fig>__<kind>``), the per-run scalar tables of every run
+    they show (``run_scalars``: n_eff, steady state, status) and fig:snaps' runs (``snaps``)."""
+    from ..workflow_config import figure_inputs
+
+    out = {"code": __file__}
+    names, snaps = set(), []
+    for fig in cfg.figures:
+        for kind, runs in figure_inputs(cfg, fig).items():
+            names.update(runs)
+            if kind == "runs":
+                snaps = [f"results/runs/{name}.nc" for name in runs]
+            else:
+                out[f"{fig}__{kind}"] = f"results/tables/{fig}/{kind}.csv"
+    out["run_scalars"] = [f"results/tables/runs/{name}/scalars.csv" for name in sorted(names)]
+    out["snaps"] = snaps
     return out
 
 
