@@ -323,6 +323,22 @@ def _need(evs, why="no parameter point in the claim's range"):
     return evs
 
 
+def _at(r) -> str:
+    """The parameter point of a shaker row, with its Pe where known."""
+    pe = f", Pe={r['_pe']:.3g}" if "_pe" in r else ""
+    return f"φ={r['phi']:g}, B2={r['B2']:g}{pe}"
+
+
+def _each_row(s, q, test, why="no parameter point in the claim's range"):
+    """One :class:`Evidence` per row of s with a finite q: ``test(value, error, row)``."""
+    out = []
+    for _, r in s.iterrows():
+        v, e = _v(r, q)
+        if np.isfinite(v):
+            out.append(test(v, e, r))
+    return _need(out, why)
+
+
 # -- fig:phi-edi0 --------------------------------------------------------------
 
 
@@ -336,15 +352,8 @@ def _rest(d):
 
 
 def _phi_edi0_enhanced(d):
-    return _need(
-        [
-            _ev(v, v - 1.0, e, f"φ={r['phi']:g}, B2={r['B2']:g}", r["_runs"], None, q)
-            for _, r in _rest(d).iterrows()
-            for q in ["Phi0_over_iso"]
-            for v, e in [_v(r, q)]
-            if np.isfinite(v)
-        ]
-    )
+    q = "Phi0_over_iso"
+    return _each_row(_rest(d), q, lambda v, e, r: _ev(v, v - 1.0, e, _at(r), r["_runs"], None, q))
 
 
 def _phi_edi0_rises(d):
@@ -360,14 +369,7 @@ def _phi_edi0_rises(d):
 
 def _phi_edi0_inter(d):
     q = "Phi0_inter_over_iso"
-    return _need(
-        [
-            _ev(v, -v, e, f"φ={r['phi']:g}, B2={r['B2']:g}", r["_runs"], None, q)
-            for _, r in _rest(d).iterrows()
-            for v, e in [_v(r, q)]
-            if np.isfinite(v)
-        ]
-    )
+    return _each_row(_rest(d), q, lambda v, e, r: _ev(v, -v, e, _at(r), r["_runs"], None, q))
 
 
 def _pairs(r, q, first_sign):
@@ -430,37 +432,21 @@ def _pe_rows(d, fig, kind="shaker"):
 
 def _Pe_edi_rest(d):
     s = _pe_rows(d, "fig_Pe_edi")
-    s = s[s["_pe"] < 1]
     q = "Phi_over_Phi0"
-    return _need(
-        [
-            _value_test(
-                v, e, 1.0, 0.1, f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={r['_pe']:.3g}", r["_runs"], q
-            )
-            for _, r in s.iterrows()
-            for v, e in [_v(r, q)]
-            if np.isfinite(v)
-        ],
-        "no point at Pe < 1",
-    )
+
+    def test(v, e, r):
+        return _value_test(v, e, 1.0, 0.1, _at(r), r["_runs"], q)
+
+    return _each_row(s[s["_pe"] < 1], q, test, "no point at Pe < 1")
 
 
 def _Pe_edi_int(d):
-    s = _pe_rows(d, "fig_Pe_edi")
     q = "Phi_int_over_Phi0"
-    return _need(
-        [
-            _value_test(
-                v, e, 1.0, 0.2, f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={r['_pe']:.3g}", r["_runs"], q
-            )
-            for _, r in s.iterrows()
-            for v, e in [_v(r, q)]
-            if np.isfinite(v)
-        ]
-    )
 
+    def test(v, e, r):
+        return _value_test(v, e, 1.0, 0.2, _at(r), r["_runs"], q)
 
-# -- fig:visc --------------------------------------------------------------------
+    return _each_row(_pe_rows(d, "fig_Pe_edi"), q, test)
 
 
 def _kd_thinning(phi, sign):
@@ -769,23 +755,11 @@ def _pxpy_sign(sign):
     def compute(d):
         s = _pe_rows(d, "fig_pxpy")
         s = s[(np.sign(s["B2"]) == sign) & (s["_pe"] >= 1) & (s["_pe"] <= 10)]
-        return _need(
-            [
-                _ev(
-                    v,
-                    sign * v,
-                    e,
-                    f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={r['_pe']:.3g}",
-                    r["_runs"],
-                    _pxpy_effect(r),
-                    "pxpy",
-                )
-                for _, r in s.iterrows()
-                for v, e in [_v(r, "pxpy")]
-                if np.isfinite(v)
-            ],
-            "no point at 1 ≤ Pe ≤ 10",
-        )
+
+        def test(v, e, r):
+            return _ev(v, sign * v, e, _at(r), r["_runs"], _pxpy_effect(r), "pxpy")
+
+        return _each_row(s, "pxpy", test, "no point at 1 ≤ Pe ≤ 10")
 
     return compute
 
@@ -793,26 +767,11 @@ def _pxpy_sign(sign):
 def _pxpy_zero(d):
     s = _pe_rows(d, "fig_pxpy")
     s = s[(s["_pe"] > 10) & (s["_pe"] <= 100)]
-    return _need(
-        [
-            _value_test(
-                v,
-                e,
-                0.0,
-                0.01,
-                f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={r['_pe']:.3g}",
-                r["_runs"],
-                "pxpy",
-            )
-            for _, r in s.iterrows()
-            for v, e in [_v(r, "pxpy")]
-            if np.isfinite(v)
-        ],
-        "no point at 10 < Pe ≤ 100",
-    )
 
+    def test(v, e, r):
+        return _value_test(v, e, 0.0, 0.01, _at(r), r["_runs"], "pxpy")
 
-# -- fig:ori ----------------------------------------------------------------------
+    return _each_row(s, "pxpy", test, "no point at 10 < Pe ≤ 100")
 
 
 def _nematic_peak(d):
