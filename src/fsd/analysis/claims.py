@@ -1072,6 +1072,8 @@ def _size_cases(d):
         raise NoData("no sheared runs of the size scene")
     out = {}
     for _, r in s.iterrows():
+        if r["B1"] == 0 and r["B2"] == 0:
+            continue  # passive spheres: the paper's fig:eta-N has none
         name = "abps" if r["B1"] != 0 else _fam(r["B2"])
         out.setdefault(name, []).append(r)
     return out
