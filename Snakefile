@@ -19,7 +19,7 @@ include: "workflow/rules/claims.smk"
 rule all:
     default_target: True
     input:
-        expand("results/figures/{fig}.{ext}", fig=CFG.figures, ext=("pdf", "png")),
         "results/claims/claims.csv",
         "results/claims/claims.md",
         expand("results/figures/fig_claims.{ext}", ext=("pdf", "png")),
+        expand("results/figures/{fig}.{ext}", fig=CFG.figures, ext=("pdf", "png")),
