@@ -78,6 +78,7 @@ def test_contradiction_at_one_point_wins_over_unsettled_others():
 def test_failed_runs_are_left_out_and_counted():
     t = _rest_table(1.5, 0.05)
     t["status"] = "complete"
+    t.loc[0, "status"] = math.nan  # read back from an empty CSV cell: a complete run
     bad = _row(0.4, 0.2, seed=9, Phi0_over_iso=(0.1, 0.01)) | {"status": "failed"}
     t = pd.concat([t, pd.DataFrame([bad | {"status_reason": "overlap"}])], ignore_index=True)
     r = _one("phi_edi0.enhanced", {"fig_phi_edi0": {"scalars": t}})

@@ -299,19 +299,8 @@ def test_changing_one_plot_script_reruns_only_that_figure(tmp_path):
 # -- end to end -----------------------------------------------------------------
 
 
-@pytest.mark.skipif(
-    os.environ.get("FSD_WORKFLOW_E2E") != "1",
-    reason="runs the whole CI workflow (minutes); set FSD_WORKFLOW_E2E=1",
-)
-def test_ci_workflow_end_to_end(tmp_path):
-    wf = _copy(tmp_path)
-    res = _snakemake(wf, "-j2", "--configfile", "config/ci.yaml", timeout=1800)
-    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
-    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
-    for fig in [*cfg.get("figures", list(FIGURES)), "fig_claims"]:
-        for ext in ("pdf", "png"):
-            f = wf / "results" / "figures" / f"{fig}.{ext}"
-            assert f.exists() and f.stat().st_size > 1000, f
+def _assert_claims_outputs(wf):
+    """The verdicts of a finished CI workflow: claims.csv/md, and fig_claims first in the report."""
     import pandas as pd
 
     from fsd.analysis.claims import CLAIMS, VERDICTS
@@ -327,6 +316,22 @@ def test_ci_workflow_end_to_end(tmp_path):
     # the report's menu lists categories sorted by name: the verdicts come first
     assert sorted(cats, key=str.casefold)[0] == "Claims"
     assert cats["Claims"]["Other"] == ["results/figures/fig_claims.png"]
+
+
+@pytest.mark.skipif(
+    os.environ.get("FSD_WORKFLOW_E2E") != "1",
+    reason="runs the whole CI workflow (minutes); set FSD_WORKFLOW_E2E=1",
+)
+def test_ci_workflow_end_to_end(tmp_path):
+    wf = _copy(tmp_path)
+    res = _snakemake(wf, "-j2", "--configfile", "config/ci.yaml", timeout=1800)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    for fig in [*cfg.get("figures", list(FIGURES)), "fig_claims"]:
+        for ext in ("pdf", "png"):
+            f = wf / "results" / "figures" / f"{fig}.{ext}"
+            assert f.exists() and f.stat().st_size > 1000, f
+    _assert_claims_outputs(wf)
 
 
 def test_claims_figure_is_first_in_the_report():

@@ -156,6 +156,11 @@ class Claim:
 # -- the tables a claim reads --------------------------------------------------
 
 
+def _failed(status: pd.Series) -> pd.Series:
+    """Rows of failed runs: status not "complete" (an empty status is a complete run)."""
+    return status.fillna("complete").astype(str) != "complete"
+
+
 class ClaimData:
     """Merged tables by figure, with failed runs removed and per-run facts for the verdicts.
 
@@ -172,7 +177,7 @@ class ClaimData:
         if runs is not None and len(runs):
             runs = _with_point_names(runs)
             if "status" in runs.columns:
-                bad = set(runs.loc[runs["status"].astype(str) != "complete", "_run"])
+                bad = set(runs.loc[_failed(runs["status"]), "_run"])
                 runs = runs[~runs["_run"].isin(bad)]
             self.n_eff = runs.set_index(["_run", "quantity"])["n_eff"].to_dict()
             g = runs.groupby("_run")
@@ -189,7 +194,7 @@ class ClaimData:
                 df = _with_point_names(df)
                 fail = df["_run"].isin(bad)
                 if "status" in df.columns:
-                    fail |= df["status"].astype(str) != "complete"
+                    fail |= _failed(df["status"])
                 dropped |= set(df.loc[fail, "_run"])
                 df = df[~fail]
                 if "settled" in df.columns:
