@@ -296,6 +296,18 @@ def test_changing_one_plot_script_reruns_only_that_figure(tmp_path):
     assert "simulate" not in stats and "reduce_run" not in stats
 
 
+def test_claims_figure_is_first_in_the_report():
+    """The report lists its categories alphabetically (Snakemake's HTML menu sorts them):
+    the verdicts' category must sort before every other one."""
+    cats = set()
+    for smk in (REPO / "workflow" / "rules").glob("*.smk"):
+        cats |= set(re.findall(r'category="([^"]+)"', smk.read_text()))
+    assert "Claims" in cats
+    assert sorted(cats, key=str.casefold)[0] == "Claims", sorted(cats)
+    text = (REPO / "workflow" / "rules" / "claims.smk").read_text()
+    assert 'caption="../report/fig_claims.rst", category="Claims"' in text
+
+
 # -- end to end -----------------------------------------------------------------
 
 
@@ -332,18 +344,6 @@ def test_ci_workflow_end_to_end(tmp_path):
             f = wf / "results" / "figures" / f"{fig}.{ext}"
             assert f.exists() and f.stat().st_size > 1000, f
     _assert_claims_outputs(wf)
-
-
-def test_claims_figure_is_first_in_the_report():
-    """The report lists its categories alphabetically (Snakemake's HTML menu sorts them):
-    the verdicts' category must sort before every other one."""
-    cats = set()
-    for smk in (REPO / "workflow" / "rules").glob("*.smk"):
-        cats |= set(re.findall(r'category="([^"]+)"', smk.read_text()))
-    assert "Claims" in cats
-    assert sorted(cats, key=str.casefold)[0] == "Claims", sorted(cats)
-    text = (REPO / "workflow" / "rules" / "claims.smk").read_text()
-    assert 'caption="../report/fig_claims.rst", category="Claims"' in text
 
 
 # -- every plotting function, in process ------------------------------------------
