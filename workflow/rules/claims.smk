@@ -1,0 +1,42 @@
+# The verdicts: every claim of the paper (fsd.analysis.claims.CLAIMS) tested on this
+# run's merged tables, and the figure of their z-scores (first in the report).
+from fsd.analysis.claims import claims_inputs
+
+
+rule claims:
+    """A verdict, z-score and cost to decide for every claim of the paper."""
+    input:
+        unpack(lambda wc: claims_inputs(CFG)),
+    output:
+        csv="results/claims/claims.csv",
+        md="results/claims/claims.md",
+    log:
+        "results/logs/claims/claims.log",
+    params:
+        version=VERSION,
+        benchmarks="results/benchmarks/simulate",
+    localrule: True
+    conda:
+        "../envs/fsd.yaml"
+    script:
+        "../scripts/claims.py"
+
+
+rule fig_claims:
+    input:
+        code=module_file("fig_claims"),
+        claims="results/claims/claims.csv",
+    output:
+        pdf="results/figures/fig_claims.pdf",
+        png=report(
+            "results/figures/fig_claims.png", caption="../report/fig_claims.rst", category="Claims"
+        ),
+    log:
+        "results/logs/figures/fig_claims.log",
+    params:
+        version=VERSION,
+    localrule: True
+    conda:
+        "../envs/fsd.yaml"
+    script:
+        "../scripts/fig_claims.py"
