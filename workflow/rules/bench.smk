@@ -176,7 +176,7 @@ rule fig_throughput:
         png=report(
             "results/figures/fig_throughput.png",
             caption="../report/fig_throughput.rst",
-            category="Benchmarks",
+            category="Performance",
         ),
     log:
         "results/logs/figures/fig_throughput.log",
