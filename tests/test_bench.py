@@ -374,13 +374,14 @@ def test_cost_table_script_writes_the_columns_fsd_cost_reads(tmp_path):
 
     out = tmp_path / "cost.csv"
     cmd = [sys.executable, str(BENCH / "cost_table.py"), "--N", "16", "--phi", "0.1"]
-    cmd += ["--t1", "0.05", "--t2", "0.15", "--no-extras", "--no-job-start", "--out", str(out)]
+    # t2 - t1 = 0.5 (about 0.3 CPU s at N = 16), well above the noise of a run's fixed cost
+    cmd += ["--t1", "0.05", "--t2", "0.55", "--no-extras", "--no-job-start", "--out", str(out)]
     subprocess.run(cmd, check=True, env=ENV, cwd=tmp_path, capture_output=True)
     table = load_cost_table(out)
     assert list(table["kind"]) == ["shaker"]
     row = table.iloc[0]
     assert row["cpu_t2_s"] > row["cpu_t1_s"] > 0
     assert row["cpu_s_per_time"] == pytest.approx(
-        (row["cpu_t2_s"] - row["cpu_t1_s"]) / 0.1, rel=1e-2
+        (row["cpu_t2_s"] - row["cpu_t1_s"]) / 0.5, rel=1e-3
     )
     assert cost_per_time(16, 0.1, table=table) == pytest.approx(row["cpu_s_per_time"])
