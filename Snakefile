@@ -16,6 +16,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/bench.smk"
 include: "workflow/rules/cost.smk"
 include: "workflow/rules/claims.smk"
+include: "workflow/rules/d0.smk"
 
 
 rule all:
@@ -26,3 +27,4 @@ rule all:
         expand("results/figures/fig_claims.{ext}", ext=("pdf", "png")),
         expand("results/figures/{fig}.{ext}", fig=CFG.figures, ext=("pdf", "png")),
         "results/tables/failures.csv",
+        expand("results/figures/fig_d0.{ext}", ext=("pdf", "png")) if D0_RUNS else [],

@@ -6,6 +6,7 @@ description: "CI: N = 16, t_end = 3, fsd"
 figures: [fig_snaps, fig_phi_edi0, fig_Pe_edi, fig_visc, fig_visc_phi10, fig_nsd, fig_pxpy,
           fig_ori, fig_map_ori, fig_gr, fig_adf_shear, fig_map_ori_r, fig_eta_N]
 reduce: {groups: 4}
+d0_from: [shakers]  # D0 (Pe) from the shakers' rest runs (fsd.analysis.d0)
 scenes:
   shakers:
     description: "pullers and pushers, B2 = +-0.2"

@@ -48,6 +48,7 @@
 # 0.01) to about 0.023 sqrt(128/1024) sqrt(200/1800) = 0.0027.
 description: "paper scale: N = 1024 (size scene to 8192), tab:shakers and tab:ABPs"
 reduce: {groups: 16}
+d0_from: [shakers]  # D0 (Pe) from the shakers' rest runs (fsd.analysis.d0)
 scenes:
   shakers:
     description: "tab:shakers rows 1-3"

@@ -55,6 +55,7 @@
 # passive spheres (five phi, KD phi_m), the extra rest volume fractions.
 description: "workstation: N = 256 (size 256-1024), 16 cores, <= 24 h; the low-Pe claims"
 reduce: {groups: 8}
+d0_from: [shakers]  # D0 (Pe) from the shakers' rest runs (fsd.analysis.d0)
 scenes:
   shakers:
     description: "tab:shakers at B2 = +-0.2: 4 phi, 9 shear rates (Pe ~ 0.4-600), 4 seeds"

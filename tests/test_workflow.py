@@ -29,7 +29,7 @@ from fsd.workflow_config import (
     run_config_text,
 )
 
-CONFIGS = ("ci", "config", "paper", "workstation")
+CONFIGS = ("ci", "config", "paper", "workstation", "d0")
 
 
 _copy = copy_workflow
@@ -67,11 +67,25 @@ def test_dry_run_builds_expected_jobs(wf, name):
     assert n > 0
     assert stats["simulate"] == n
     assert stats["run_config"] == n
-    assert stats["reduce_run"] == n
+    # the runs of the D0 scenes are read by the D0 table only, not by a figure
+    only_d0 = {k: v for k, v in cfg["scenes"].items() if k in ("d0", "d0_scaling")}
+    assert stats.get("reduce_run", 0) == n - (_expected_runs({"scenes": only_d0}) if only_d0 else 0)
     figs = cfg.get("figures", list(FIGURES))
     for fig in figs:
         assert stats[fig] == 1, fig
     assert stats["claims"] == 1 and stats["fig_claims"] == 1  # the verdicts are in `all`
+    # the D0 table: the rest runs of shakers of the scenes in d0_from (default d0, d0_scaling)
+    d0_scenes = cfg.get("d0_from") or [k for k in ("d0", "d0_scaling") if k in cfg["scenes"]]
+    n_d0 = sum(
+        len(sc["N"])
+        * len(sc["phi"])
+        * len(sc["cases"])
+        * len(sc.get("rest_seeds") or sc.get("seeds", [1]))
+        for name, sc in cfg["scenes"].items()
+        if name in d0_scenes and 0 in sc["shear_rate"]
+    )
+    assert stats.get("reduce_d0", 0) == n_d0
+    assert stats.get("fig_d0", 0) == stats.get("d0_table", 0) == (1 if n_d0 else 0)
     assert set(stats) - set(figs) <= {
         "claims",
         "fig_claims",
@@ -82,6 +96,9 @@ def test_dry_run_builds_expected_jobs(wf, name):
         "merge_scalars",
         "merge_long",
         "failures",
+        "reduce_d0",
+        "d0_table",
+        "fig_d0",
         "all",
     }
     assert stats["failures"] == 1

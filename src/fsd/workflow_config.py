@@ -41,6 +41,8 @@ __all__ = [
     "Run",
     "SCENES",
     "OPTIONAL_SCENES",
+    "D0_SCENE",
+    "D0_SCENES",
     "FIGURES",
     "CURVES",
     "load_workflow_config",
@@ -51,13 +53,19 @@ __all__ = [
 ]
 
 #: Scene names the figures know about.
-SCENES = ("shakers", "shakers_rest", "abps", "passive", "size", "decider")
+SCENES = ("shakers", "shakers_rest", "abps", "passive", "size", "decider", "d0", "d0_scaling")
 
 #: Scenes a figure reads if they are configured, but does not need: extra
 #: volume fractions at rest, and the long runs that decide the low-Pe claim
 #: (pullers against pushers at φ = 0.4, Pe ≈ 3: ⟨p_x p_y⟩ and η_r), which are
 #: drawn with the shaker families.
 OPTIONAL_SCENES = ("shakers_rest", "decider")
+
+#: The scene of long rest runs whose D0 gives the shakers' Pe (fsd.analysis.d0,
+#: rule d0_table); without it the workflow uses the D0 table packaged with fsd.
+#: ``d0_scaling`` holds rest runs at a second |B2| (fsd.analysis.d0.tau_a_scaling).
+D0_SCENE = "d0"
+D0_SCENES = ("d0", "d0_scaling")
 
 #: Curve tables of :func:`fsd.analysis.tables.reduce_curves`.
 CURVES = ("rdf", "contact_mu", "shear_plane", "contact_directions", "orientation")
@@ -242,6 +250,33 @@ class Scenes(_Strict):
     passive: Scene | None = None
     size: Scene | None = None
     decider: Scene | None = None
+    d0: Scene | None = Field(
+        None, description="long rest runs of shakers for D0 (fsd.analysis.d0): shear_rate [0]"
+    )
+    d0_scaling: Scene | None = Field(
+        None, description="rest runs at a second |B2| for the tau_a scaling of D0, as d0"
+    )
+
+    @model_validator(mode="after")
+    def _d0(self):
+        for name in D0_SCENES:
+            scene = getattr(self, name)
+            if scene is None:
+                continue
+            if any(g != 0 for g in scene.shear_rate):
+                raise FieldsError(
+                    f"scene {name} holds rest runs (D0 is a zero-shear diffusivity): "
+                    f"shear_rate {scene.shear_rate}, give [0]",
+                    f"{name}.shear_rate",
+                )
+            for i, c in enumerate(scene.cases):
+                if c.B2 == 0 or c.B1 != 0 or c.tau_r is not None:
+                    raise FieldsError(
+                        f"scene {name} case {i}: shakers only (B2 != 0, B1 = 0, tau_r null), "
+                        f"got {c}",
+                        f"{name}.cases",
+                    )
+        return self
 
 
 class Reduce(_Strict):
@@ -268,6 +303,46 @@ class WorkflowConfig(_Strict):
     figures: list[str] = Field(default_factory=lambda: list(FIGURES))
     reduce: Reduce = Reduce()
     bench: Bench = Bench()
+    d0_from: list[str] | Literal["packaged"] | None = Field(
+        None,
+        description="where the shakers' D0 (Pe) comes from: scenes whose rest runs of "
+        "shakers are long enough (rule d0_table), or 'packaged' (the table shipped with "
+        "fsd); default: the scenes d0 and d0_scaling that are configured, else packaged",
+    )
+
+    def d0_scenes(self) -> list[str]:
+        """The scenes whose rest runs give the D0 table; empty: the packaged table."""
+        if self.d0_from == "packaged":
+            return []
+        if self.d0_from is None:
+            return [n for n in D0_SCENES if getattr(self.scenes, n) is not None]
+        return list(self.d0_from)
+
+    def d0_runs(self) -> list[str]:
+        """Names of the runs behind the D0 table: rest runs of shakers in :meth:`d0_scenes`."""
+        scenes = self.d0_scenes()
+        return sorted(
+            name
+            for name, (run, _) in expand_runs(self).items()
+            if run.scene in scenes and run.shear_rate == 0 and run.kind == "shaker"
+        )
+
+    @model_validator(mode="after")
+    def _d0_from(self):
+        if isinstance(self.d0_from, list):
+            for name in self.d0_from:
+                scene = getattr(self.scenes, name, None) if name in SCENES else None
+                if scene is None:
+                    raise FieldsError(
+                        f"d0_from names scene {name!r}, which is not configured", "d0_from"
+                    )
+                if 0 not in scene.shear_rate or all(c.B2 == 0 for c in scene.cases):
+                    raise FieldsError(
+                        f"d0_from: scene {name!r} has no rest runs of shakers "
+                        "(shear_rate 0, B2 != 0)",
+                        "d0_from",
+                    )
+        return self
 
     @model_validator(mode="after")
     def _figures(self):

@@ -36,7 +36,7 @@ VERSION = fsd.__version__
 
 
 wildcard_constraints:
-    scene="[a-z][a-z_]*",
+    scene="[a-z][a-z0-9_]*",
     point="N[0-9]+_[A-Za-z0-9_.]+",
     fig="fig_[A-Za-z0-9_]+",
     table="|".join(("samples", "frames") + CURVES),
@@ -77,6 +77,21 @@ def _figure_runs():
 
 
 FIGURE_RUNS = _figure_runs()  # every run some figure reads
+D0_RUNS = CFG.d0_runs()  # the long rest runs behind the D0 table (fsd.analysis.d0)
+
+
+def d0_table_path(fig):
+    """The D0 table of the shakers' Pe: rule d0_table's (D0_RUNS), else the packaged one.
+
+    Only figures of the shaker families use Pe; the others (fig_eta_N: scene size)
+    get none, so that their target does not run the D0 runs."""
+    if not {"shakers", "decider"} & set(FIGURES[fig]):
+        return []
+    if D0_RUNS:
+        return "results/tables/d0.csv"
+    from fsd.analysis.d0 import packaged_d0_path
+
+    return packaged_d0_path()
 
 
 def fig_tables(fig, kind, pattern):

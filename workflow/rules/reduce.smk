@@ -45,9 +45,10 @@ rule reduce_curves:
 
 
 rule merge_scalars:
-    """One row per run, with the rest-state normalisations (Phi_0, Pi_0, Pe)."""
+    """One row per run, with the rest-state normalisations (Phi_0, Pi_0; Pe from the D0 table)."""
     input:
-        lambda wc: fig_tables(wc.fig, "scalars", "results/tables/runs/{run}/scalars.csv"),
+        tables=lambda wc: fig_tables(wc.fig, "scalars", "results/tables/runs/{run}/scalars.csv"),
+        d0=lambda wc: d0_table_path(wc.fig),
     output:
         "results/tables/{fig}/scalars.csv",
     log:
@@ -56,7 +57,7 @@ rule merge_scalars:
     run:
         from fsd.analysis.figures.data import merge_scalars
 
-        merge_scalars(list(input), output[0], log=log[0])
+        merge_scalars(list(input.tables), output[0], log=log[0], d0=input.d0 or None)
 
 
 rule merge_long:

@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 from . import _common as C
+from .d0 import lookup_d0
 from .dynamics import diffusivities
 from .orientation import orientation_distribution, orientation_observables
 from .rheology import dissipation_series, rest_dissipation, stress_observables
@@ -271,13 +272,20 @@ def _ratio(a, sa, b, sb):
     return r, err
 
 
-def add_rest_normalisation(wide: pd.DataFrame) -> pd.DataFrame:
+def add_rest_normalisation(
+    wide: pd.DataFrame, d0_table: pd.DataFrame | None = None
+) -> pd.DataFrame:
     """Add Φ/Φ_0, Φ_ext/Φ_0, Φ_int/Φ_0, N1/Π0, N2/Π0 (and Pe for shakers) from γ̇ = 0 partners.
 
     The partner of a run is the γ̇ = 0 run with equal (N, φ, B1, B2, τ_r,
     model); several seeds of the partner are averaged (errors combined as the
     error of a mean of independent runs); failed rest runs (``status``) are
     not used.  Runs without partner get NaN.
+
+    Pe = γ̇/D0 of a shaker takes D0 from ``d0_table``, a table of long rest runs
+    (:func:`fsd.analysis.d0.lookup_d0`), where it has a resolved row for the
+    run's φ and sign of B2; otherwise from the rest partners, whose runs are
+    usually too short to resolve it.  Column ``D0_source`` says which.
     """
     out = wide.copy()
     keys = [k for k in _MATCH if k in out.columns]
@@ -311,14 +319,29 @@ def add_rest_normalisation(wide: pd.DataFrame) -> pd.DataFrame:
         if q in merged and "Pi0" in merged:
             r, e = _ratio(merged[q], merged[f"{q}_err"], merged["Pi0"], merged["Pi0_err"])
             merged[f"{q}_over_Pi0"], merged[f"{q}_over_Pi0_err"] = r, e
-    if "D0" in merged.columns and "kind" in merged.columns:
+    if "kind" in merged.columns and ("D0" in merged.columns or d0_table is not None):
         shaker = merged["kind"] == "shaker"
-        d0 = merged["D0_rest"] if "D0_rest" in merged else merged["D0"]
-        d0e = merged["D0_err_rest"] if "D0_err_rest" in merged else merged["D0_err"]
-        pe = merged["shear_rate"] / d0
+        nan = pd.Series(np.full(len(merged), np.nan), index=merged.index)
+        d0 = merged.get("D0_rest", merged.get("D0", nan)).to_numpy(dtype=float).copy()
+        d0e = merged.get("D0_err_rest", merged.get("D0_err", nan)).to_numpy(dtype=float).copy()
+        source = np.array(
+            ["rest partners (same N, phi, B2, seeds of the scene)" if k else "" for k in shaker],
+            dtype=object,
+        )
+        if d0_table is not None:
+            for i in np.nonzero(shaker.to_numpy())[0]:
+                val, err, src = lookup_d0(
+                    d0_table, float(merged["phi"].iloc[i]), float(merged["B2"].iloc[i])
+                )
+                if np.isfinite(val):
+                    d0[i], d0e[i], source[i] = val, err, src
+        pe = merged["shear_rate"].to_numpy(dtype=float) / d0
         pe_err = np.abs(pe) * d0e / np.abs(d0)
         merged.loc[shaker, "Pe"] = pe[shaker]
         merged.loc[shaker, "Pe_err"] = pe_err[shaker]
+        merged.loc[shaker, "D0_used"] = d0[shaker]
+        merged.loc[shaker, "D0_used_err"] = d0e[shaker]
+        merged["D0_source"] = source
     return merged
 
 

@@ -22,6 +22,7 @@ FIGURE_FUNCTIONS = (
     "fig_map_ori_r",
     "fig_eta_N",
     "fig_claims",  # not a paper figure: the verdicts of fsd.analysis.claims
+    "fig_d0",  # not a paper figure: D0 of the long rest runs (fsd.analysis.d0)
 )
 
 

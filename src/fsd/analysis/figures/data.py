@@ -24,6 +24,8 @@ __all__ = [
     "reduce_run_curves",
     "merge_scalars",
     "merge_long",
+    "reduce_run_d0",
+    "merge_d0",
     "list_failures",
     "load_scalars",
     "shaker_axis",
@@ -67,18 +69,56 @@ def _log(path, text):
         Path(path).write_text(text + "\n")
 
 
-def merge_scalars(paths, out, log=None) -> pd.DataFrame:
+def merge_scalars(paths, out, log=None, d0=None) -> pd.DataFrame:
     """One row per run (:func:`wide_table`) with rest normalisations (:func:`add_rest_normalisation`).
 
-    Every row has the run's ``status`` ("complete" or "failed") and ``status_reason``.
+    ``d0``: path of a D0 table (:func:`merge_d0`, or the packaged one) for the
+    shakers' Pe.  Every row has the run's ``status`` ("complete" or "failed")
+    and ``status_reason``.
     """
     paths = list(paths)
     merged = T.merge_tables(paths)
-    wide = T.add_rest_normalisation(T.wide_table(merged)) if len(merged) else pd.DataFrame()
+    table = pd.read_csv(d0) if d0 is not None else None
+    wide = T.add_rest_normalisation(T.wide_table(merged), table) if len(merged) else pd.DataFrame()
     T.write_table(wide, out)
     failed = int((wide["status"] != "complete").sum()) if len(wide) else 0
     _log(log, f"merged {len(paths)} scalar tables into {len(wide)} rows ({failed} failed): {out}")
     return wide
+
+
+def reduce_run_d0(trajectory, row_out, curves_out, *, groups: int = 8) -> dict:
+    """D0 of one long rest run (:func:`fsd.analysis.d0.run_d0`): a one-row table, and
+    the curves behind it (lag, ⟨|Δr|²⟩/6τ, its local slope/6, C_p)."""
+    from ..d0 import run_d0
+
+    with open_trajectory(trajectory) as ds:
+        params = T.run_parameters(ds)
+        res, cur = run_d0(ds, groups=groups, with_curves=True)
+    row = {k: params[k] for k in ("N", "phi", "B2", "seed")} | res
+    T.write_table(pd.DataFrame([row]), row_out)
+    lag, rr = cur["lag"], cur["rr"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        apparent = rr / (6.0 * lag)
+    local = np.gradient(rr, lag) / 6.0
+    table = pd.DataFrame(
+        {"lag": lag, "msd_over_6t": apparent, "slope_over_6": local, "C_p": cur["C_p"]}
+    )
+    for k in ("N", "phi", "B2", "seed"):
+        table[k] = params[k]
+    T.write_table(table, curves_out)
+    return row
+
+
+def merge_d0(paths, out, log=None) -> pd.DataFrame:
+    """The D0 table (:func:`fsd.analysis.d0.d0_table`) of the per-run rows of :func:`reduce_run_d0`."""
+    from ..d0 import d0_table
+
+    rows = T.merge_tables(list(paths))
+    table = d0_table(rows)
+    T.write_table(table, out)
+    n_ok = int(table["resolved"].sum()) if len(table) else 0
+    _log(log, f"D0 of {len(rows)} runs: {len(table)} points, {n_ok} resolved: {out}")
+    return table
 
 
 def list_failures(trajectories, out, log=None) -> pd.DataFrame:

@@ -1,0 +1,8 @@
+"""Thin wrapper: figure fig_d0 (fsd.analysis.figures.fig_d0)."""
+
+from fsd.analysis.figures import fig_d0
+from fsd.analysis.figures.data import log_to
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with log_to(sm.log[0]):
+    fig_d0(sm.input.table, sm.input.curves, pdf=sm.output.pdf, png=sm.output.png)
