@@ -95,8 +95,12 @@
 #   <p_x p_y> = +0.06 and -0.11 at gamma-dot = 0.005, 3x that at 0.015 if
 #   the excess held: a difference of 0.17 or more, >= 10 sigma here.  Its
 #   points are drawn with the shaker families in fig:pxpy and fig:visc.
-#   Their Pe in the tables uses the D0 of the t = 20 rest runs (too small,
-#   so Pe ~ 19 there): the D0 of long rest runs is not part of this config.
+#   Their Pe uses the packaged D0 table (src/fsd/data/d0/: long rest runs
+#   of config/d0.yaml, 4.2 CPU-h, which this budget has no room for; at
+#   phi = 0.4 pullers D0 = 5.2e-3 +- 0.5e-3, so Pe = 2.9 at gamma-dot =
+#   0.015).  Points without a resolved row there take D0 from their t = 40
+#   rest partners (MSD/6t, several times too small: Pe too large by that
+#   factor; column D0_source says which).
 # - the ABPs (t_end = 60, 0.4-4 tau_r), passive spheres (KD phi_m) and the
 #   rest states (Phi_0 against phi, fig:phi-edi0) as before.
 description: "default, reduced scale: N = 128 (size scene 128-256), fsd, adaptive heun dt <= 0.025, balanced orientations, the phi = 0.4 decider"
