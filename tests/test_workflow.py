@@ -29,7 +29,7 @@ from fsd.workflow_config import (
     run_config_text,
 )
 
-CONFIGS = ("ci", "config", "paper", "workstation", "d0")
+CONFIGS = ("ci", "config", "paper", "workstation", "d0", "decider")
 
 
 _copy = copy_workflow
@@ -313,6 +313,46 @@ def test_figure_without_its_scene_is_an_error():
     del cfg["scenes"]["size"]
     with pytest.raises(WorkflowConfigError, match="fig_eta_N needs scene 'size'"):
         load_workflow_config(cfg)
+
+
+def test_fig_pxpy_can_draw_the_decider_alone_but_fig_visc_cannot():
+    cfg = yaml.safe_load((REPO / "config" / "decider.yaml").read_text())
+    assert load_workflow_config(cfg).figures == ["fig_pxpy"]
+    cfg["figures"] = ["fig_pxpy", "fig_visc"]
+    with pytest.raises(WorkflowConfigError, match="fig_visc needs scene 'shakers'"):
+        load_workflow_config(cfg)
+    del cfg["scenes"]["decider"]
+    cfg["scenes"]["passive"] = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())["scenes"][
+        "passive"
+    ]
+    cfg["figures"] = ["fig_pxpy"]
+    with pytest.raises(WorkflowConfigError, match="fig_pxpy needs scene 'shakers'"):
+        load_workflow_config(cfg)
+
+
+def test_d0_scenes_hold_rest_runs_of_shakers_and_d0_from_names_real_scenes():
+    cfg = yaml.safe_load((REPO / "config" / "d0.yaml").read_text())
+    assert len(load_workflow_config(cfg).d0_runs()) == 9
+    bad = yaml.safe_load((REPO / "config" / "d0.yaml").read_text())
+    bad["scenes"]["d0"]["shear_rate"] = [0, 0.1]
+    with pytest.raises(WorkflowConfigError, match="scenes.d0.shear_rate"):
+        load_workflow_config(bad)
+    bad = yaml.safe_load((REPO / "config" / "d0.yaml").read_text())
+    bad["scenes"]["d0_scaling"]["cases"] = [{"B1": 0.1, "tau_r": 3.0}]
+    with pytest.raises(WorkflowConfigError, match="shakers only"):
+        load_workflow_config(bad)
+    ci = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
+    assert ci["d0_from"] == ["shakers"]
+    runs = load_workflow_config(ci).d0_runs()
+    assert runs and all("_gd0_" in r and r.startswith("shakers/") for r in runs)
+    ci["d0_from"] = ["abps"]  # ABPs have no shaker rest runs
+    with pytest.raises(WorkflowConfigError, match="no rest runs of shakers"):
+        load_workflow_config(ci)
+    ci["d0_from"] = ["d0"]  # not configured
+    with pytest.raises(WorkflowConfigError, match="not configured"):
+        load_workflow_config(ci)
+    ci["d0_from"] = "packaged"
+    assert load_workflow_config(ci).d0_runs() == []
 
 
 # -- clean names ------------------------------------------------------------------

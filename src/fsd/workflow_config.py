@@ -88,6 +88,11 @@ FIGURES: dict[str, tuple[str, ...]] = {
 }
 
 
+#: A required scene a figure can do without when another is configured:
+#: fig_pxpy of the decider alone (config/decider.yaml: the low-Pe claim, many seeds).
+FIGURE_ALTERNATIVES: dict[str, dict[str, str]] = {"fig_pxpy": {"shakers": "decider"}}
+
+
 class WorkflowConfigError(ValueError):
     """A workflow configuration that cannot be used, with a message naming the key."""
 
@@ -351,8 +356,12 @@ class WorkflowConfig(_Strict):
                 raise FieldsError(
                     f"unknown figure {fig!r} (known: {', '.join(FIGURES)})", "figures"
                 )
+            alternatives = FIGURE_ALTERNATIVES.get(fig, {})
             for scene in FIGURES[fig]:
                 if scene in OPTIONAL_SCENES:
+                    continue
+                other = alternatives.get(scene)
+                if other is not None and getattr(self.scenes, other) is not None:
                     continue
                 if getattr(self.scenes, scene) is None:
                     raise FieldsError(
