@@ -152,6 +152,28 @@ def test_passive_phi_m_value_claim_uses_the_kd_fit():
         assert r["verdict"] == expect
 
 
+def test_passive_scan_finds_the_shear_rate_where_the_paper_phi_m_holds():
+    """One KD fit per shear rate: the claim takes the best rate, and says which."""
+    from fsd.analysis.theory import krieger_dougherty
+
+    phis = np.array([0.1, 0.2, 0.3, 0.4, 0.45])
+
+    def table(phi_ms):
+        rows = []
+        for gd, pm in phi_ms.items():
+            for p, e in zip(phis, krieger_dougherty(phis, pm, 2.5)):
+                rows.append(_row(p, 0.0, gd=gd, eta_r=(e, 0.002 * e)))
+        return pd.DataFrame(rows)
+
+    r = _one("visc.phi_m_scan", {"fig_passive_scan": {"scalars": table({0.1: 0.66, 1.0: 0.60})}})
+    assert r["verdict"] == "reproduced"
+    assert r["statistic"] == pytest.approx(0.66, abs=1e-4)
+    assert "best γ̇ = 0.1" in r["where"] and "γ̇=1: 0.600" in r["where"]
+    r = _one("visc.phi_m_scan", {"fig_passive_scan": {"scalars": table({0.1: 0.58, 1.0: 0.60})}})
+    assert r["verdict"] == "contradicted"
+    assert r["statistic"] == pytest.approx(0.60, abs=1e-4)  # the closest of the two
+
+
 def test_every_figure_of_the_paper_has_a_claim():
     figs = {c.figure for c in K.CLAIMS}
     assert set(FIGURES) <= figs, set(FIGURES) - figs

@@ -21,7 +21,7 @@ import yaml
 from workflow_helpers import REPO, copy_workflow, job_stats, run_snakemake
 
 from fsd.workflow_config import (
-    FIGURES,
+    PAPER_FIGURES,
     WorkflowConfigError,
     expand_runs,
     load_workflow_config,
@@ -29,7 +29,7 @@ from fsd.workflow_config import (
     run_config_text,
 )
 
-CONFIGS = ("ci", "config", "paper", "workstation", "d0", "decider")
+CONFIGS = ("ci", "config", "paper", "workstation", "d0", "decider", "passive_scan")
 
 
 _copy = copy_workflow
@@ -70,7 +70,7 @@ def test_dry_run_builds_expected_jobs(wf, name):
     # the runs of the D0 scenes are read by the D0 table only, not by a figure
     only_d0 = {k: v for k, v in cfg["scenes"].items() if k in ("d0", "d0_scaling")}
     assert stats.get("reduce_run", 0) == n - (_expected_runs({"scenes": only_d0}) if only_d0 else 0)
-    figs = cfg.get("figures", list(FIGURES))
+    figs = cfg.get("figures", list(PAPER_FIGURES))
     for fig in figs:
         assert stats[fig] == 1, fig
     assert stats["claims"] == 1 and stats["fig_claims"] == 1  # the verdicts are in `all`
@@ -473,7 +473,7 @@ def test_ci_workflow_end_to_end(tmp_path):
     res = _snakemake(wf, "-j2", "--configfile", "config/ci.yaml", timeout=1800)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
-    for fig in [*cfg.get("figures", list(FIGURES)), "fig_claims"]:
+    for fig in [*cfg.get("figures", list(PAPER_FIGURES)), "fig_claims"]:
         for ext in ("pdf", "png"):
             f = wf / "results" / "figures" / f"{fig}.{ext}"
             assert f.exists() and f.stat().st_size > 1000, f

@@ -44,6 +44,7 @@ __all__ = [
     "D0_SCENE",
     "D0_SCENES",
     "FIGURES",
+    "PAPER_FIGURES",
     "CURVES",
     "load_workflow_config",
     "number",
@@ -85,7 +86,13 @@ FIGURES: dict[str, tuple[str, ...]] = {
     "fig_adf_shear": ("shakers",),
     "fig_map_ori_r": ("shakers", "abps"),
     "fig_eta_N": ("size",),
+    "fig_passive_scan": ("passive",),
 }
+
+#: The figures of the paper: a configuration's default ``figures``.  The others
+#: (fig_passive_scan: φ_m of the passive scene against shear rate) are drawn when
+#: a configuration lists them.
+PAPER_FIGURES = tuple(f for f in FIGURES if f != "fig_passive_scan")
 
 
 #: A required scene a figure can do without when another is configured:
@@ -305,7 +312,7 @@ class WorkflowConfig(_Strict):
 
     description: str = ""
     scenes: Scenes
-    figures: list[str] = Field(default_factory=lambda: list(FIGURES))
+    figures: list[str] = Field(default_factory=lambda: list(PAPER_FIGURES))
     reduce: Reduce = Reduce()
     bench: Bench = Bench()
     d0_from: list[str] | Literal["packaged"] | None = Field(

@@ -250,3 +250,24 @@ rule fig_eta_N:
         "../envs/fsd.yaml"
     script:
         "../scripts/fig_eta_N.py"
+
+
+rule fig_passive_scan:
+    input:
+        **figure_input("fig_passive_scan"),
+    output:
+        pdf="results/figures/fig_passive_scan.pdf",
+        png=report(
+            "results/figures/fig_passive_scan.png",
+            caption="../report/fig_passive_scan.rst",
+            category="Figures",
+        ),
+    log:
+        "results/logs/figures/fig_passive_scan.log",
+    params:
+        version=VERSION,
+    localrule: True
+    conda:
+        "../envs/fsd.yaml"
+    script:
+        "../scripts/fig_passive_scan.py"

@@ -29,6 +29,7 @@ __all__ = [
     "krieger_dougherty",
     "fit_phi_m",
     "fit_alpha",
+    "phi_m_by_shear_rate",
     "rafai_curves",
     "RAFAI2010",
     "takatori_brady",
@@ -96,6 +97,50 @@ def fit_phi_m(phi, eta_r, sigma=None, alpha: float = 2.5):
         max(0.64, lo * 1.05),
         (lo, 1.0),
     )
+
+
+def phi_m_by_shear_rate(phi, eta_r, sigma, shear_rate, alpha: float = 2.5):
+    """φ_m of eq:kd at fixed α, fitted separately at each shear rate (passive scans).
+
+    Non-Brownian spheres with a short-range repulsion are not rate
+    independent: the repulsion (range 1/κ, force F0) holds particles apart
+    at low γ̇ and lets lubrication bring them close at high γ̇, so φ_m moves
+    with γ̇.  Returns a DataFrame with one row per shear rate with at least
+    two volume fractions: ``shear_rate``, ``phi_m``, ``phi_m_err``, ``chi2``,
+    ``n_phi``, ``phi_max``.
+    """
+    import pandas as pd
+
+    df = pd.DataFrame(
+        {
+            "phi": np.asarray(phi, dtype=np.float64),
+            "eta": np.asarray(eta_r, dtype=np.float64),
+            "err": np.asarray(sigma, dtype=np.float64),
+            "gd": np.asarray(shear_rate, dtype=np.float64),
+        }
+    ).dropna()
+    rows = []
+    for gd, g in df.groupby("gd", sort=True):
+        m = g.groupby("phi").agg(v=("eta", "mean"), e=("err", "mean"))
+        if len(m) < 2:
+            continue
+        sig = m["e"].to_numpy() if np.all(m["e"].to_numpy() > 0) else None
+        try:
+            est, chi2 = fit_phi_m(m.index.to_numpy(), m["v"].to_numpy(), sig, alpha=alpha)
+        except (ValueError, RuntimeError):
+            continue
+        rows.append(
+            {
+                "shear_rate": float(gd),
+                "phi_m": est.value,
+                "phi_m_err": est.stderr,
+                "chi2": chi2,
+                "n_phi": len(m),
+                "phi_max": float(m.index.max()),
+            }
+        )
+    cols = ["shear_rate", "phi_m", "phi_m_err", "chi2", "n_phi", "phi_max"]
+    return pd.DataFrame(rows, columns=cols)
 
 
 def fit_alpha(phi, eta_r, sigma=None, phi_m: float = PAPER_PHI_M):

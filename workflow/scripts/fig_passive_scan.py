@@ -1,0 +1,9 @@
+"""Thin wrapper: figure fig_passive_scan (fsd.analysis.figures.fig_passive_scan)."""
+
+from fsd.analysis.figures import fig_passive_scan
+from fsd.analysis.figures.data import log_to
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with log_to(sm.log[0]):
+    tables = {k: v for k, v in sm.input.items() if k != "code"}
+    fig_passive_scan(**tables, pdf=sm.output.pdf, png=sm.output.png)
