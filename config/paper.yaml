@@ -24,8 +24,13 @@
 # series from 0.01 to 3.  The lower end: the appendix says its gamma-dot = 1e-3
 # runs sit at Pe about ten times below the first points of fig:visc-phi10, so the
 # grid starts at 0.01; the upper end is the tables' 3.  Shakers add 0.001 and
-# 0.003: fig:pxpy's 1 < Pe < 10 is gamma-dot ~ 0.001-0.008 for B2 = +-0.2 with
-# the D0 ~ 8e-4 measured in the default runs (N = 128, phi = 0.1-0.4).
+# 0.003: fig:pxpy's 1 < Pe < 10 was taken as gamma-dot ~ 0.001-0.008 for
+# B2 = +-0.2 from the D0 ~ 8e-4 of the short default rest runs (N = 128); the
+# long rest runs give D0 = 5.2e-3 at phi = 0.4 (src/fsd/data/d0/), which puts
+# Pe = 1-10 at gamma-dot ~ 0.005-0.05 there: the grid covers both.  Pe comes
+# from the D0 of this config's own rest runs (d0_from: [shakers], t = 2000,
+# fsd.analysis.d0), for |B2| = 0.05 and 0.1 the B2 = +-0.2 value scaled by
+# tau_a where their own rows are not resolved.
 #
 # Run lengths are not given in the paper.  Ours follow the physics (t_end
 # rules, fsd.workflow_config.RunLength): t_end = min(max(min, strain/gamma-dot,

@@ -45,7 +45,8 @@
 # - alpha at Pe ~ 1: a KD fit of eta_r at phi = 0.1-0.4 with phi_m from the
 #   passive scene; the errors above give alpha to about +-0.05 at phi_m fixed,
 #   the paper's 3.3 and 3.7 are 8 sigma apart.  Which shear rate is Pe ~ 1 at
-#   phi = 0.1-0.3 needs the D0 of the long rest runs (2000 at the cap).
+#   phi = 0.1-0.3 comes from the D0 of the rest runs (t = 2000 at the cap;
+#   d0_from: [shakers], fsd.analysis.d0 checks that they resolve it).
 # - the nematic peak (fig:ori b): nematic order lambda of shakers at nine
 #   shear rates from Pe ~ 0.4 to 600; lambda of N random directions is
 #   ~1/sqrt(N) = 0.06 at N = 256 and each point averages four seeds of
