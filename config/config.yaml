@@ -98,7 +98,8 @@
 #   Their Pe uses the packaged D0 table (src/fsd/data/d0/: long rest runs
 #   of config/d0.yaml, 4.2 CPU-h, which this budget has no room for; at
 #   phi = 0.4 pullers D0 = 5.2e-3 +- 0.5e-3, so Pe = 2.9 at gamma-dot =
-#   0.015).  Points without a resolved row there take D0 from their t = 40
+#   0.015; pushers take the pullers' value until their own run is in).
+#   Points without a resolved row of their phi take D0 from their t = 40
 #   rest partners (MSD/6t, several times too small: Pe too large by that
 #   factor; column D0_source says which).
 # - the ABPs (t_end = 60, 0.4-4 tau_r), passive spheres (KD phi_m) and the

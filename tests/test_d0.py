@@ -131,6 +131,11 @@ def test_lookup_scales_by_tau_a_keeps_the_sign_and_skips_unresolved_rows():
     for phi, b2 in ((0.2, 0.2), (0.3, 0.2)):  # unresolved, absent
         d, _, why = lookup_d0(table, phi, b2)
         assert math.isnan(d) and "no resolved D0" in why
+    pullers_only = table[table["B2"] > 0]  # pushers stand in with the pullers' row, flagged
+    d, _, src = lookup_d0(pullers_only, 0.4, -0.2)
+    assert d == pytest.approx(5.5e-3) and "other sign" in src
+    d, _, src = lookup_d0(table, 0.4, -0.1)  # a row of the same sign exists: no stand-in
+    assert d == pytest.approx(2e-3) and "other sign" not in src
 
 
 def test_tau_a_scaling_ratio():

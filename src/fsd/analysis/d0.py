@@ -230,27 +230,32 @@ def d0_table(rows: pd.DataFrame) -> pd.DataFrame:
 def lookup_d0(table: pd.DataFrame, phi: float, B2: float) -> tuple[float, float, str]:
     """(D0, error, source) of a shaker at (φ, B2) from a D0 table, or (NaN, NaN, reason).
 
-    Only resolved rows of the same φ (to 1e-9) and the same sign of B2 are
-    used (the largest N when several are given); a different |B2| is scaled
-    by τ_a: D0(B2) = D0(B2_ref)·|B2|/|B2_ref| from the closest |B2_ref|.
+    Resolved rows of the same φ (to 1e-9) and the same sign of B2 are used
+    (the largest N when several are given); a different |B2| is scaled by
+    τ_a: D0(B2) = D0(B2_ref)·|B2|/|B2_ref| from the closest |B2_ref|.  With
+    no resolved row of that sign, the other sign's row stands in, and the
+    source says so: B2 → −B2 reverses every active velocity, so at rest
+    pushers retrace pullers backwards in time except for the repulsion,
+    which does not flip (a long rest run of the missing sign replaces the
+    stand-in).
     """
     if table is None or len(table) == 0 or B2 == 0:
         return math.nan, math.nan, "no D0 table"
     t = table[np.isclose(table["phi"].astype(float), phi, rtol=0, atol=1e-9)]
-    t = t[np.sign(t["B2"].astype(float)) == np.sign(B2)]
     t = t[t["resolved"].astype(bool)]
+    same = t[np.sign(t["B2"].astype(float)) == np.sign(B2)]
+    stand_in = same.empty and not t.empty
+    t = t if stand_in else same
     if t.empty:
-        return (
-            math.nan,
-            math.nan,
-            f"no resolved D0 at phi = {phi:g} for sign(B2) = {np.sign(B2):+.0f}",
-        )
+        return math.nan, math.nan, f"no resolved D0 at phi = {phi:g}"
     t = t[t["N"] == t["N"].max()]
     ref = t.iloc[int(np.argmin(np.abs(np.abs(t["B2"].to_numpy(dtype=float)) - abs(B2))))]
     scale = abs(B2) / abs(float(ref["B2"]))
     src = f"long rest runs N = {int(ref['N'])}, B2 = {float(ref['B2']):g}"
     if scale != 1.0:
         src += f", scaled by tau_a (x{scale:g})"
+    if stand_in:
+        src += f" (the other sign's: no resolved row for sign(B2) = {np.sign(B2):+.0f})"
     return float(ref["D0"]) * scale, float(ref["D0_err"]) * scale, src
 
 
