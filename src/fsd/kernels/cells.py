@@ -278,3 +278,118 @@ def pair_images_parallel(s, Lx, Ly, Lz, shift, rc, n1, n2, n3, m1, m2, m3):
 #: threads halved the search from N = 512 up (bench: 0.81 -> 0.39 ms at 512,
 #: 6.9 -> 3.4 ms at 4096)
 PARALLEL_THRESHOLD = 1024
+
+
+# -- Verlet lists (fsd.verlet) ---------------------------------------------------
+
+
+@njit(cache=True)
+def verlet_offsets(x, x0, Lx, Ly, Lz, shift, strain):
+    """Lattice offsets and non-affine displacements since a Verlet list's build.
+
+    ``x0`` are the positions the list was built from, ``shift`` the x offset of
+    the current lattice continued from the build's (the build's shift plus
+    ``strain`` Ly, not wrapped).  Each particle's image nearest to the affinely
+    sheared x0 is x - H n; returns n (N, 3) and the largest non-affine
+    displacement |x - H n - x0 - strain y0 e_x|.
+    """
+    m = x.shape[0]
+    n = np.empty((m, 3), dtype=np.int64)
+    worst = 0.0
+    for i in range(m):
+        wx = x[i, 0] - x0[i, 0] - strain * x0[i, 1]
+        wy = x[i, 1] - x0[i, 1]
+        wz = x[i, 2] - x0[i, 2]
+        s2 = np.rint(wy / Ly)
+        s1 = np.rint((wx - shift * s2) / Lx)
+        s3 = np.rint(wz / Lz)
+        n[i, 0] = int(s1)
+        n[i, 1] = int(s2)
+        n[i, 2] = int(s3)
+        ux = wx - s1 * Lx - s2 * shift
+        uy = wy - s2 * Ly
+        uz = wz - s3 * Lz
+        u2 = ux * ux + uy * uy + uz * uz
+        if u2 > worst:
+            worst = u2
+    return n, np.sqrt(worst)
+
+
+@njit(cache=True)
+def verlet_select(x, ci, cj, cimg, n, wraps, Lx, Ly, Lz, shift, rc):
+    """The candidates of a Verlet list closer than rc, with their current images.
+
+    Candidate p (image ``cimg[p]`` of the build) is now the image
+    cimg[p] + n[ci] − n[cj] of the continued lattice, which is
+    (… + ``wraps`` · img_y, img_y, img_z) in the current (wrapped-tilt)
+    lattice of x offset ``shift``.  d = x_j − x_i + H img, kept when
+    d·d < rc²; candidates keep their order.
+    """
+    P = ci.shape[0]
+    rc2 = rc * rc
+    r2s = np.empty(P)
+    im = np.empty((P, 3), dtype=np.int64)
+    dd = np.empty((P, 3))
+    k = 0
+    for p in range(P):
+        a = ci[p]
+        b = cj[p]
+        gy = cimg[p, 1] + n[a, 1] - n[b, 1]
+        gx = cimg[p, 0] + n[a, 0] - n[b, 0] + wraps * gy
+        gz = cimg[p, 2] + n[a, 2] - n[b, 2]
+        dx = x[b, 0] - x[a, 0] + gx * Lx + gy * shift
+        dy = x[b, 1] - x[a, 1] + gy * Ly
+        dz = x[b, 2] - x[a, 2] + gz * Lz
+        r2 = dx * dx + dy * dy + dz * dz
+        im[p, 0] = gx
+        im[p, 1] = gy
+        im[p, 2] = gz
+        dd[p, 0] = dx
+        dd[p, 1] = dy
+        dd[p, 2] = dz
+        r2s[p] = r2
+        if r2 < rc2:
+            k += 1
+    out_i = np.empty(k, dtype=np.int64)
+    out_j = np.empty(k, dtype=np.int64)
+    out_d = np.empty((k, 3))
+    out_r = np.empty(k)
+    out_img = np.empty((k, 3), dtype=np.int64)
+    q = 0
+    for p in range(P):
+        if r2s[p] < rc2:
+            out_i[q] = ci[p]
+            out_j[q] = cj[p]
+            for c in range(3):
+                out_d[q, c] = dd[p, c]
+                out_img[q, c] = im[p, c]
+            out_r[q] = np.sqrt(r2s[p])
+            q += 1
+    return out_i, out_j, out_d, out_r, out_img
+
+
+@njit(cache=True)
+def compact_within(i, j, d, r, img, rc):
+    """The rows with r·r < rc² of a pair list, in their order."""
+    P = r.shape[0]
+    rc2 = rc * rc
+    k = 0
+    for p in range(P):
+        if r[p] * r[p] < rc2:
+            k += 1
+    out_i = np.empty(k, dtype=i.dtype)
+    out_j = np.empty(k, dtype=j.dtype)
+    out_d = np.empty((k, 3))
+    out_r = np.empty(k)
+    out_img = np.empty((k, 3), dtype=img.dtype)
+    q = 0
+    for p in range(P):
+        if r[p] * r[p] < rc2:
+            out_i[q] = i[p]
+            out_j[q] = j[p]
+            for c in range(3):
+                out_d[q, c] = d[p, c]
+                out_img[q, c] = img[p, c]
+            out_r[q] = r[p]
+            q += 1
+    return out_i, out_j, out_d, out_r, out_img
