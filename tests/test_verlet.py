@@ -117,3 +117,28 @@ def test_bad_skin():
         VerletList(skin=0.0)
     with pytest.raises(ValueError):
         VerletList().pairs(np.zeros((2, 3)), Box(5.0), -1.0)
+
+
+def test_solve_with_the_list_agrees_with_the_search():
+    """One fsd solve in the sheared box, its operators built from a list made
+    at earlier positions, against the same solve with its own searches."""
+    from fsd.model.solve import solve
+    from fsd.operators.farfield import far_cutoff
+    from fsd.runs.packing import random_packing
+
+    n, phi = 64, 0.35
+    box = Box.cubic(n, phi, 0.3)
+    x, p, _ = random_packing(n, phi, seed=3, min_gap=0.02, box=box)
+    rng = np.random.default_rng(0)
+    vl = VerletList()
+    rc = far_cutoff(box, n, 1e-3)
+    vl.pairs(x, box, rc)
+    x, box = _move(x, box, rng, 0.01, 0.02)
+    kw = dict(shear_rate=1.0, orientations=p, B2=0.2, model="fsd", tol=1e-8)
+    pl = vl.pairs(x, box, rc)
+    assert vl.builds == 1
+    a = solve(x, box, pairs=pl, **kw)
+    b = solve(x, box, **kw)
+    for name in ("U", "Omega", "S"):
+        u, v = getattr(a, name), getattr(b, name)
+        assert np.max(np.abs(u - v)) < 1e-10 * np.max(np.abs(v)), name

@@ -44,11 +44,9 @@ class PairList:
         cutoff = float(cutoff)
         if not 0 < cutoff <= self.cutoff:
             raise ValueError(f"within: cutoff must be in (0, {self.cutoff}], got {cutoff}")
-        keep = self.r * self.r < cutoff * cutoff  # the search's own test, r² < rc²
-        return PairList(
-            i=self.i[keep], j=self.j[keep], d=self.d[keep], r=self.r[keep],
-            image=self.image[keep], cutoff=cutoff,
-        )  # fmt: skip
+        # the search's own test, r² < rc², in one pass over the five arrays
+        i, j, d, r, img = _cells.compact_within(self.i, self.j, self.d, self.r, self.image, cutoff)
+        return PairList(i=i, j=j, d=d, r=r, image=img, cutoff=cutoff)
 
 
 class Box:

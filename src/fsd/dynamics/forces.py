@@ -16,14 +16,22 @@ class PairForces:
     pairs: object = None  # the PairList searched (gap < max(gap_cut, search))
 
 
-def repulsion(positions, box, F0: float, kappa: float, gap_cut: float, search: float = 0.25):
+def repulsion(
+    positions, box, F0: float, kappa: float, gap_cut: float, search: float = 0.25, pairs=None
+):
     """F0 exp(-κh) between all pair images with gap h < gap_cut.
 
     Pairs are searched out to a gap of max(gap_cut, search), so that the
-    minimum gap is reported even when no pair feels the force.
+    minimum gap is reported even when no pair feels the force.  ``pairs``: a
+    pair list of these positions in this box reaching at least that far, used
+    instead of the search.
     """
     x = np.asarray(positions, dtype=np.float64)
-    pl = box.pairs(x, 2.0 + max(gap_cut, search))
+    reach = 2.0 + max(gap_cut, search)
+    if pairs is not None and pairs.cutoff >= reach:
+        pl = pairs.within(reach)
+    else:
+        pl = box.pairs(x, reach)
     force, virial = exponential_repulsion(
         x.shape[0], pl.i, pl.j, pl.d, pl.r, float(F0), float(kappa), float(gap_cut)
     )

@@ -95,6 +95,7 @@ def solve(
     threads: int = 1,
     lubrication: dict | None = None,
     reuse: PreconditionerReuse | None = None,
+    pairs=None,
 ) -> Solution:
     """Velocities and stresslets of force- and torque-free squirmers.
 
@@ -119,7 +120,9 @@ def solve(
       start); ``lubrication`` options of ``NearField`` (r_lub, h_min);
       ``reuse`` a ``fsd.model.reuse.PreconditionerReuse`` that keeps the
       preconditioner from one solve to the next (the result meets ``tol``
-      either way).
+      either way); ``pairs`` a pair list of these positions in this box
+      (``Box.pairs``, ``fsd.verlet.VerletList.pairs``) that the far and near
+      field filter instead of searching, where it reaches their cutoffs.
 
     Returns a :class:`Solution`: ``U`` (N, 3) the velocity relative to the
     imposed flow at the centre, U − U∞(x) (swimming included, so U = U_s + F
@@ -152,7 +155,7 @@ def solve(
         # the operators' numpy work is small blocks, where threaded BLAS only
         # costs wake-ups (saddle.one_blas_thread); the kernels keep `threads`
         with one_blas_thread():
-            far, near = _operators(x, box, model, tol, xi, threads, lubrication)
+            far, near = _operators(x, box, model, tol, xi, threads, lubrication, pairs)
             E_tilde = pack(Einf[None] + Es)
             FL = np.concatenate([F, L], axis=1)
             factors = None if reuse is None else reuse.factors(n)
@@ -185,12 +188,12 @@ def solve(
     )
 
 
-def _operators(x, box, model, tol, xi, threads, lubrication):
+def _operators(x, box, model, tol, xi, threads, lubrication, pairs=None):
     """The far field and (``fsd``) the near field of one configuration."""
     from ..operators.farfield import FarFieldMobility
     from ..operators.nearfield import NearField
 
-    far = FarFieldMobility(x, box, tol=tol, xi=xi, threads=threads)
+    far = FarFieldMobility(x, box, tol=tol, xi=xi, threads=threads, pairs=pairs)
     near = None
     if model == "fsd":  # the far field's pair list serves when it reaches r_lub
         near = NearField(x, box, pairs=far.pairs, **(lubrication or {}))
@@ -206,14 +209,16 @@ def rebuild_preconditioner(
     xi=None,
     threads: int = 1,
     lubrication: dict | None = None,
+    pairs=None,
 ) -> PreconditionerFactors:
     """The preconditioner that ``solve`` with these arguments builds at
     ``positions`` (bitwise: the same operators from the same numbers), for
-    ``PreconditionerReuse.from_arrays`` on resuming a run."""
+    ``PreconditionerReuse.from_arrays`` on resuming a run; ``pairs`` as in
+    ``solve``, and the same list for the same bits."""
     check_model(model)
     if model == "none":
         raise ValueError("rebuild_preconditioner: model 'none' has no preconditioner")
     x = np.asarray(positions, dtype=np.float64)
     with one_blas_thread():
-        far, near = _operators(x, box, model, tol, xi, threads, lubrication)
+        far, near = _operators(x, box, model, tol, xi, threads, lubrication, pairs)
         return SaddlePointSolver(far, near).factors

@@ -260,14 +260,25 @@ def _multipliers(L, tilt, grid, xi, eta):
     return khat, s, q, bs, bq
 
 
+def far_cutoff(box, n: int, tol: float, xi=None) -> float:
+    """The real-space cutoff ``FarFieldMobility(x, box, tol, xi)`` uses for n particles."""
+    L = tuple(float(v) for v in box.L)
+    if xi is None:
+        xi = _choose_xi_cached(L, int(n), float(tol))
+    return _parameters_cached(L, float(tol), float(xi)).r_cut
+
+
 class FarFieldMobility:
     """Reusable PSE far-field grand mobility for one configuration.
 
     ``apply(F, L, S) -> (U, Omega, E)`` with S, E (N, 3, 3) symmetric traceless;
     ``matvec(y)`` on packed (11N,) vectors; ``timings`` holds the last breakdown.
+    ``pairs``: a pair list of these positions in this box (``Box.pairs`` or
+    ``fsd.verlet.VerletList.pairs``) used instead of a search when it reaches
+    the real-space cutoff (``far_cutoff``).
     """
 
-    def __init__(self, positions, box, tol=1e-3, xi=None, threads=1):
+    def __init__(self, positions, box, tol=1e-3, xi=None, threads=1, pairs=None):
         x = np.ascontiguousarray(np.atleast_2d(np.asarray(positions, dtype=np.float64)))
         if abs(box.tilt) > tilt_max(box) + 1e-12:
             raise ValueError(f"FarFieldMobility: |tilt| ≤ {tilt_max(box)} required, got {box.tilt}")
@@ -281,7 +292,10 @@ class FarFieldMobility:
             xi = _choose_xi_cached(tuple(float(v) for v in box.L), self.n, float(tol))
         self.params = p = _parameters_cached(tuple(float(v) for v in box.L), float(tol), float(xi))
         self.table = real_space_table(p.xi, p.r_cut)
-        pl = box.pairs(x, p.r_cut)
+        if pairs is not None and pairs.cutoff >= p.r_cut:  # a list of these positions
+            pl = pairs if pairs.cutoff == p.r_cut else pairs.within(p.r_cut)
+        else:
+            pl = box.pairs(x, p.r_cut)
         self.pairs = pl
 
         self.self_terms = er.self_terms(p.xi)

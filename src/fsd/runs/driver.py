@@ -115,7 +115,10 @@ from ..dynamics.integrators import (
 from ..dynamics.kinematics import imposed_flow
 from ..model.reuse import PreconditionerReuse, extrapolate, extrapolation_gain
 from ..model.solve import SolverError, check_model, rebuild_preconditioner, solve
+from ..operators.farfield import far_cutoff
+from ..operators.resistance import R_LUB
 from ..tensors import to_pairs
+from ..verlet import VerletList
 from . import trajectory
 from .config import ConfigError, RunConfig, dump_config, load_config, validate
 
@@ -358,6 +361,11 @@ class Simulation:
         self.trend = None
         self._z_start = None
         self._gain = None
+        # the pair images of every solve (repulsion, far and near field, the
+        # approach limit) from one Verlet list; its output is a function of the
+        # state alone (fsd.verlet), so it needs no place in the checkpoint
+        self.verlet = VerletList()
+        self._reach = None
 
     def box(self, state: State) -> Box:
         return Box(self.L, state.tilt)
@@ -396,12 +404,30 @@ class Simulation:
             return
         cfg = self.cfg
 
-        def rebuild(x, box):
+        def rebuild(x, box):  # the pairs of a solve at x: the same list, bit for bit
             return rebuild_preconditioner(
-                x, box, model=cfg.model, tol=cfg.tolerance, threads=self.threads
-            )
+                x, box, model=cfg.model, tol=cfg.tolerance, threads=self.threads,
+                pairs=VerletList().pairs(x, box, self.pair_reach(x.shape[0], box)),
+            )  # fmt: skip
 
         self.reuse.from_arrays(arrays, rebuild)
+
+    def pair_reach(self, n: int, box: Box) -> float:
+        """The largest cutoff a solve of n particles uses (far field,
+        lubrication, repulsion, approach limit)."""
+        if self._reach is None or self._reach[0] != n:
+            cfg = self.cfg
+            reach = 2.0 + max(self.gap_cut, 0.25, GAP_RANGE)  # repulsion's search
+            if cfg.model != "none":
+                reach = max(reach, far_cutoff(box, n, cfg.tolerance))
+            if cfg.model == "fsd":
+                reach = max(reach, R_LUB)
+            self._reach = (n, reach)
+        return self._reach[1]
+
+    def pair_list(self, x, box: Box):
+        """The pair images of positions x in box out to ``pair_reach``."""
+        return self.verlet.pairs(x, box, self.pair_reach(x.shape[0], box))
 
     # -- one evaluation ------------------------------------------------------
 
@@ -411,7 +437,8 @@ class Simulation:
             return self._cache[1]
         cfg = self.cfg
         box = self.box(state)
-        pf = repulsion(state.x, box, cfg.repulsion.F0, cfg.repulsion.kappa, self.gap_cut)
+        pl = self.pair_list(state.x, box)
+        pf = repulsion(state.x, box, cfg.repulsion.F0, cfg.repulsion.kappa, self.gap_cut, pairs=pl)
         t = state.time
         if pf.min_gap < -cfg.max_overlap:
             raise RunError(
@@ -440,6 +467,7 @@ class Simulation:
                 guess=self.guess,
                 threads=self.threads,
                 reuse=self.reuse,
+                pairs=pl,
             )
         except SolverError as err:
             raise RunError(
@@ -478,7 +506,7 @@ class Simulation:
             "Phi_ext": phi_ext,
             "gmres_iterations": sol.iterations,
             "min_gap": pf.min_gap,
-            "pairs": pf.pairs,
+            "pairs": pl,
         }
 
     # -- steps ---------------------------------------------------------------
@@ -561,7 +589,7 @@ class Simulation:
         a = cfg.adaptive
         n = state.x.shape[0]
         box = self.box(state)
-        pl = ev.get("pairs")  # the repulsion's search of this state, if it reaches
+        pl = ev.get("pairs")  # the pair list of this state's solve, if it reaches
         if pl is None or pl.cutoff < 2.0 + GAP_RANGE:
             pl = box.pairs(state.x, 2.0 + GAP_RANGE)
         elif pl.cutoff > 2.0 + GAP_RANGE:
