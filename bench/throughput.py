@@ -113,7 +113,9 @@ def _profile_split(prof_stats):
                         tot += vals[3]
         return tot
 
-    pairs = cum("pairs", "box.py")
+    # Box.pairs, and the Verlet list's pairs (fsd.verlet) with its own searches once
+    pairs = cum("pairs", "box.py") + cum("pairs", "verlet.py")
+    pairs -= cum_from("pairs", "box.py", "_build", "verlet.py")
     far = cum("__init__", "farfield.py") - cum_from("pairs", "box.py", "__init__", "farfield.py")
     builds = far + cum("update", "nearfield.py") + cum("__init__", "saddle.py")
     solve = cum("gmres", "gmres.py") + cum("_finish", "saddle.py") + cum("rhs", "saddle.py")
