@@ -355,3 +355,38 @@ def test_a_wider_pair_list_gives_the_same_operator():
     assert np.allclose(shared.dense(), own.dense(), rtol=0, atol=1e-13 * np.abs(own.dense()).max())
     narrow = NearField(x, box, pairs=box.pairs(x, 3.0))
     assert len(narrow.pairs) == len(own.pairs)  # searched again at r_lub
+
+
+def test_owned_fill_is_the_general_fill_bitwise():
+    """On one thread, pairs that own their off-diagonal slots are filled without
+    zeroing the reused storage (``_fill_blocks_owned``): the operator must be
+    bitwise that of the general fill (``_fill_blocks`` into zeroed blocks),
+    also after an update to another configuration (no stale blocks)."""
+    import numba
+
+    from fsd.kernels import lubrication as lub
+    from fsd.operators import nearfield as nfmod
+    from fsd.operators import resistance
+    from fsd.runs.packing import random_packing
+
+    x, _, box = random_packing(256, 0.4, seed=4)
+    box = fsd.Box(box.L, -0.2)
+    y = box.wrap(x + 0.2 * np.random.default_rng(3).normal(size=x.shape))
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        nf = NearField(x, box)
+        assert nf.owned_fill and not nf.threaded_fill
+        nf.update(y, box)  # storage of x reused, not zeroed
+    finally:
+        numba.set_num_threads(before)
+    pl = nf.pairs
+    indptr, indices, pii, pij, pji, pjj = nfmod._structure(256, pl.i, pl.j)
+    blocks = [np.zeros((indices.shape[0],) + s) for s in ((6, 6), (6, 5), (5, 6), (5, 5))]
+    _, lu = resistance.interpolants()
+    nfmod._fill_blocks(
+        pl.d, pl.r, pii, pij, pji, pjj, nf.h_min, nf.r_lub, *lu.args(), lub.BASIS, *blocks
+    )
+    for m, g in zip((nf.R_FU, nf.R_FE, nf.R_SU, nf.R_SE), blocks):
+        assert np.array_equal(m.indices, indices) and np.array_equal(m.indptr, indptr)
+        assert np.array_equal(m.data, g)

@@ -125,43 +125,80 @@ def _fill_blocks(
             _add_part(blk, ro, co, q, dFU, dFE, dSU, dSE)
 
 
+@njit(cache=True, inline="always")  # in the fills below
+def _fill_owned(
+    p0, p1, d, r, i, j, pos_ij, pos_ji, h_min, r_lub, t_knots, coef, sing, below, below_sing,
+    s0, hs, coef_rinf, B, dFU, dFE, dSU, dSE, A,
+):  # fmt: skip
+    """Pairs p0 … p1 − 1: their off-diagonal slots written, their diagonal parts
+    summed into A (n, 11, 11)."""
+    sc = np.empty(22)
+    blk = np.empty((22, 22))
+    du = np.empty(3)
+    A[:] = 0.0
+    for p in range(p0, p1):
+        _pair_block(
+            p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs,
+            coef_rinf, B, sc, blk, du,
+        )  # fmt: skip
+        _set_part(blk, 0, 11, pos_ij[p], dFU, dFE, dSU, dSE)
+        _set_part(blk, 11, 0, pos_ji[p], dFU, dFE, dSU, dSE)
+        a, b = i[p], j[p]
+        for u in range(11):
+            for v in range(11):
+                A[a, u, v] += blk[u, v]
+                A[b, u, v] += blk[11 + u, 11 + v]
+
+
+@njit(cache=True, inline="always")  # in the fills below
+def _set_diagonal(k, diag, acc, dFU, dFE, dSU, dSE):
+    """Diagonal slot of particle k: the sum of the acc[t, k]."""
+    tot = np.zeros((11, 11))
+    for t in range(acc.shape[0]):
+        for u in range(11):
+            for v in range(11):
+                tot[u, v] += acc[t, k, u, v]
+    _set_part(tot, 0, 0, diag[k], dFU, dFE, dSU, dSE)
+
+
+@njit(cache=True)
+def _fill_blocks_owned(
+    d, r, i, j, pos_ij, pos_ji, diag, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0,
+    hs, coef_rinf, B, dFU, dFE, dSU, dSE, acc,
+):  # fmt: skip
+    """``_fill_blocks`` for pairs that each own their two off-diagonal slots (no
+    repeated images, no self pairs), serial: those slots are written, the
+    diagonal parts summed into acc[0] (n, 11, 11) and then written.  Every slot
+    is written, so the block arrays need no zeroing; the sums are those of
+    ``_fill_blocks`` in the same order (bitwise the same operator).  Measured
+    (N = 1024, φ = 0.4, one thread, 2026-12-18): 28 ms against 36 ms with the
+    zeroing and the scattered sums of ``_fill_blocks``."""
+    _fill_owned(
+        0, r.shape[0], d, r, i, j, pos_ij, pos_ji, h_min, r_lub, t_knots, coef, sing, below,
+        below_sing, s0, hs, coef_rinf, B, dFU, dFE, dSU, dSE, acc[0],
+    )  # fmt: skip
+    for k in range(diag.shape[0]):
+        _set_diagonal(k, diag, acc, dFU, dFE, dSU, dSE)
+
+
 @njit(cache=True, parallel=True)
 def _fill_blocks_parallel(
     d, r, i, j, pos_ij, pos_ji, diag, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0,
     hs, coef_rinf, B, dFU, dFE, dSU, dSE, acc,
 ):  # fmt: skip
-    """``_fill_blocks`` on threads, for pairs that each own their two off-diagonal
-    slots (no repeated images, no self pairs): those are written directly;
-    each thread sums its pairs' diagonal parts into its own acc[t] (n, 11, 11),
-    and a pass over particles adds the acc[t] into the diagonal slots ``diag``.
-    Every slot is written, so the block arrays need no zeroing."""
+    """``_fill_blocks_owned`` on threads: each thread sums its pairs' diagonal
+    parts into its own acc[t] (n, 11, 11), and a pass over particles adds the
+    acc[t] into the diagonal slots ``diag``."""
     nt = acc.shape[0]
     npairs = r.shape[0]
     for t in prange(nt):
-        sc = np.empty(22)
-        blk = np.empty((22, 22))
-        du = np.empty(3)
-        A = acc[t]
-        A[:] = 0.0
-        for p in range(t * npairs // nt, (t + 1) * npairs // nt):
-            _pair_block(
-                p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs,
-                coef_rinf, B, sc, blk, du,
-            )  # fmt: skip
-            _set_part(blk, 0, 11, pos_ij[p], dFU, dFE, dSU, dSE)
-            _set_part(blk, 11, 0, pos_ji[p], dFU, dFE, dSU, dSE)
-            a, b = i[p], j[p]
-            for u in range(11):
-                for v in range(11):
-                    A[a, u, v] += blk[u, v]
-                    A[b, u, v] += blk[11 + u, 11 + v]
+        _fill_owned(
+            t * npairs // nt, (t + 1) * npairs // nt, d, r, i, j, pos_ij, pos_ji, h_min, r_lub,
+            t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B, dFU, dFE, dSU, dSE,
+            acc[t],
+        )  # fmt: skip
     for k in prange(diag.shape[0]):
-        tot = np.zeros((11, 11))
-        for t in range(nt):
-            for u in range(11):
-                for v in range(11):
-                    tot[u, v] += acc[t, k, u, v]
-        _set_part(tot, 0, 0, diag[k], dFU, dFE, dSU, dSE)
+        _set_diagonal(k, diag, acc, dFU, dFE, dSU, dSE)
 
 
 @njit(cache=True)
@@ -362,14 +399,17 @@ class NearField:
         nt = numba.get_num_threads()
         # threads: when every pair owns its two off-diagonal slots (no pair
         # repeated by images, no particle paired with its own image)
-        self.threaded_fill = nt > 1 and n >= PARALLEL_THRESHOLD and nb == n + 2 * len(r)
-        if self.threaded_fill:
+        self.owned_fill = nb == n + 2 * len(r)
+        self.threaded_fill = nt > 1 and n >= PARALLEL_THRESHOLD and self.owned_fill
+        if self.owned_fill:
             dFU, dFE, dSU, dSE = self._buffers(nb, reuse, zero=False)
-            _fill_blocks_parallel(
+            fill = _fill_blocks_parallel if self.threaded_fill else _fill_blocks_owned
+            fill(
                 d, r, np.ascontiguousarray(i, dtype=np.int64),
                 np.ascontiguousarray(j, dtype=np.int64), pij, pji,
                 _diagonal_slots(indptr, indices), self.h_min, self.r_lub, *lu.args(),
-                _lub.BASIS, dFU, dFE, dSU, dSE, np.empty((nt, n, 11, 11)),
+                _lub.BASIS, dFU, dFE, dSU, dSE,
+                np.empty((nt if self.threaded_fill else 1, n, 11, 11)),
             )  # fmt: skip
         else:
             dFU, dFE, dSU, dSE = self._buffers(nb, reuse)
