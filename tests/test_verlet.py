@@ -142,3 +142,33 @@ def test_solve_with_the_list_agrees_with_the_search():
     for name in ("U", "Omega", "S"):
         u, v = getattr(a, name), getattr(b, name)
         assert np.max(np.abs(u - v)) < 1e-10 * np.max(np.abs(v)), name
+
+
+def test_a_run_does_not_depend_on_when_the_list_is_rebuilt(tmp_path, monkeypatch):
+    """A sheared fsd run with the kept list (rebuilt rarely) and one with a
+    skin so thin that every solve rebuilds it: bitwise the same trajectory."""
+    import fsd.runs.driver as driver
+    from fsd.runs.trajectory import FRAME_VARS, SERIES_VARS, open_trajectory
+
+    cfg = dict(
+        N=32, phi=0.35, squirmer={"B2": 0.2}, shear_rate=1.0, model="fsd", dt=0.01,
+        t_end=0.2, integrator="adaptive", seed=3,
+        output={"frame_every": 5, "series_every": 1, "checkpoint_every": 10},
+    )  # fmt: skip
+    lists = []
+
+    def run_with(skin, name):
+        def make():
+            lists.append(VerletList(skin=skin))
+            return lists[-1]
+
+        monkeypatch.setattr(driver, "VerletList", make)
+        with open_trajectory(driver.run(cfg, tmp_path / name)) as ds:
+            return {k: ds[k].values.copy() for k in (*FRAME_VARS, *SERIES_VARS)}
+
+    kept = run_with(0.5, "kept.nc")
+    assert lists[0].builds < lists[0].uses / 4
+    thin = run_with(1e-9, "thin.nc")
+    assert lists[-1].builds == lists[-1].uses
+    for k in kept:
+        assert np.array_equal(kept[k], thin[k]), k
