@@ -390,3 +390,12 @@ def test_owned_fill_is_the_general_fill_bitwise():
     for m, g in zip((nf.R_FU, nf.R_FE, nf.R_SU, nf.R_SE), blocks):
         assert np.array_equal(m.indices, indices) and np.array_equal(m.indptr, indptr)
         assert np.array_equal(m.data, g)
+    # the threaded fill's split into three chunks of pairs (run here on however
+    # many threads numba has): the same operator to rounding
+    split = [np.full_like(g, np.nan) for g in blocks]
+    nfmod._fill_blocks_parallel(
+        pl.d, pl.r, pl.i, pl.j, pij, pji, nfmod._diagonal_slots(indptr, indices), nf.h_min,
+        nf.r_lub, *lu.args(), lub.BASIS, *split, np.empty((3, 256, 11, 11)),
+    )  # fmt: skip
+    for m, g in zip(split, blocks):
+        assert np.abs(m - g).max() <= 1e-13 * np.abs(g).max()

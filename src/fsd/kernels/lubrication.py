@@ -325,8 +325,34 @@ def pair_resistance_fast(d, sc, B, out):
     G: X^G π_p d_k + Y^G (2 b_pk − 2 π_p d_k);  H: −2 Y^H (b_p × d)_k;
     M: (3/2) X^M π_p π_q + Y^M (2 b_p·b_q − 2 π_p π_q)
     + Z^M (δ_pq + ½ π_p π_q − 2 b_p·b_q).
-    B and G are odd in d, A, C, H and M even: the (2, ·) blocks use −d.
+    B and G are odd in d, A, C, H and M even: the (2, ·) blocks use −d, and
+    are the (1, ·) blocks of ``pair_resistance_half`` with those entries negated.
     """
+    h = np.empty((2, 11, 11))
+    pair_resistance_half(d, sc, B, h)
+    for a in range(11):
+        for b in range(11):
+            s = _parity(a, b)
+            out[a, b] = h[0, a, b]
+            out[a, 11 + b] = h[1, a, b]
+            out[11 + a, b] = s * h[1, a, b]
+            out[11 + a, 11 + b] = s * h[0, a, b]
+
+
+@njit(cache=True, inline="always")
+def _parity(a, b):
+    """−1 for the entries of an 11×11 part odd in d (exactly one of row and
+    column a translation, rows/columns 0–2: B, G and their transposes), else 1."""
+    return -1.0 if (a < 3) != (b < 3) else 1.0
+
+
+@njit(cache=True)
+def pair_resistance_half(d, sc, B, out):
+    """The (1, 1) and (1, 2) parts of the 22×22 pair block into out[0], out[1]
+    (11×11 each); the (2, 2) and (2, 1) parts are these with the entries odd in
+    d negated (``_parity``), which is what the fill of ``fsd.operators.
+    nearfield`` writes.  The negations are exact: ``pair_resistance_fast`` is
+    bitwise this."""
     bd = np.empty((5, 3))
     pdd = np.empty(5)
     for p in range(5):
@@ -357,52 +383,47 @@ def pair_resistance_fast(d, sc, B, out):
     for p in range(5):
         for q in range(5):
             bb[p, q] = bd[p, 0] * bd[q, 0] + bd[p, 1] * bd[q, 1] + bd[p, 2] * bd[q, 2]
-    for alpha in range(2):
-        sign = 1.0 if alpha == 0 else -1.0
-        ro = 11 * alpha
-        for beta in range(2):
-            co = 11 * beta
-            o = 0 if alpha == beta else 11
-            XA = sc[o]
-            YA = sc[o + 1]
-            YB = sc[o + 2] * (2.0 / 3.0) * sign
-            XC = sc[o + 3] * (4.0 / 3.0)
-            YC = sc[o + 4] * (4.0 / 3.0)
-            XG = sc[o + 5] * (2.0 / 3.0) * sign
-            YG = sc[o + 6] * (2.0 / 3.0) * sign
-            YH = sc[o + 7] * (4.0 / 3.0)
-            XM = sc[o + 8] * (10.0 / 9.0)
-            YM = sc[o + 9] * (10.0 / 9.0)
-            ZM = sc[o + 10] * (10.0 / 9.0)
-            for i in range(3):
-                for j in range(3):
-                    pij = d[i] * d[j]
-                    dij = 1.0 if i == j else 0.0
-                    out[ro + i, co + j] = XA * pij + YA * (dij - pij)
-                    out[ro + 3 + i, co + 3 + j] = XC * pij + YC * (dij - pij)
-                    out[ro + 3 + i, co + j] = YB * ed[i, j]
-            for p in range(5):
-                for k in range(3):
-                    out[ro + 6 + p, co + k] = XG * pdd[p] * d[k] + YG * (
-                        2.0 * bd[p, k] - 2.0 * pdd[p] * d[k]
-                    )
-                    out[ro + 6 + p, co + 3 + k] = YH * hY[p, k]
-                for q in range(5):
-                    pp = pdd[p] * pdd[q]
-                    m = 1.5 * XM * pp + YM * (2.0 * bb[p, q] - 2.0 * pp)
-                    m += ZM * ((1.0 if p == q else 0.0) + 0.5 * pp - 2.0 * bb[p, q])
-                    out[ro + 6 + p, co + 6 + q] = m
-    # upper-right of (α, β) = transpose of the lower-left of (β, α)
-    for alpha in range(2):
-        ro = 11 * alpha
-        for beta in range(2):
-            co = 11 * beta
-            for i in range(3):
-                for j in range(3):
-                    out[ro + i, co + 3 + j] = out[co + 3 + j, ro + i]
-                for q in range(5):
-                    out[ro + i, co + 6 + q] = out[co + 6 + q, ro + i]
-                    out[ro + 3 + i, co + 6 + q] = out[co + 6 + q, ro + 3 + i]
+    for beta in range(2):
+        o = 11 * beta
+        blk = out[beta]
+        XA = sc[o]
+        YA = sc[o + 1]
+        YB = sc[o + 2] * (2.0 / 3.0)
+        XC = sc[o + 3] * (4.0 / 3.0)
+        YC = sc[o + 4] * (4.0 / 3.0)
+        XG = sc[o + 5] * (2.0 / 3.0)
+        YG = sc[o + 6] * (2.0 / 3.0)
+        YH = sc[o + 7] * (4.0 / 3.0)
+        XM = sc[o + 8] * (10.0 / 9.0)
+        YM = sc[o + 9] * (10.0 / 9.0)
+        ZM = sc[o + 10] * (10.0 / 9.0)
+        for i in range(3):
+            for j in range(3):
+                pij = d[i] * d[j]
+                dij = 1.0 if i == j else 0.0
+                blk[i, j] = XA * pij + YA * (dij - pij)
+                blk[3 + i, 3 + j] = XC * pij + YC * (dij - pij)
+                blk[3 + i, j] = YB * ed[i, j]
+        for p in range(5):
+            for k in range(3):
+                blk[6 + p, k] = XG * pdd[p] * d[k] + YG * (2.0 * bd[p, k] - 2.0 * pdd[p] * d[k])
+                blk[6 + p, 3 + k] = YH * hY[p, k]
+            for q in range(5):
+                pp = pdd[p] * pdd[q]
+                m = 1.5 * XM * pp + YM * (2.0 * bb[p, q] - 2.0 * pp)
+                m += ZM * ((1.0 if p == q else 0.0) + 0.5 * pp - 2.0 * bb[p, q])
+                blk[6 + p, 6 + q] = m
+    # upper-right of (1, β) = transpose of the lower-left of (β, 1): of the
+    # same part for β = 1, of the (2, 1) part (odd entries negated) for β = 2
+    for beta in range(2):
+        sgn = 1.0 if beta == 0 else -1.0
+        blk = out[beta]
+        for i in range(3):
+            for j in range(3):
+                blk[i, 3 + j] = sgn * blk[3 + j, i]
+            for q in range(5):
+                blk[i, 6 + q] = sgn * blk[6 + q, i]
+                blk[3 + i, 6 + q] = blk[6 + q, 3 + i]
 
 
 @njit(cache=True)

@@ -51,6 +51,41 @@ def _pair_block(
 
 
 @njit(cache=True, inline="always")  # in the per-pair loops
+def _pair_half(
+    p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B, sc, h, du
+):
+    """The (1, 1) and (1, 2) parts of pair p's block into h (2, 11, 11)
+    (``lubrication.pair_resistance_half``; sc, du: scratch)."""
+    s = r[p]
+    for k in range(3):
+        du[k] = d[p, k] / s
+    _lub.lubrication_scalars(
+        s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, sc
+    )
+    _lub.pair_resistance_half(du, sc, B, h)
+
+
+@njit(cache=True, inline="always")  # in the per-pair loops
+def _set_half(h, q, flip, dFU, dFE, dSU, dSE):
+    """Write the 11×11 part h into block slot q, its entries odd in d negated
+    when ``flip`` (the (2, ·) parts)."""
+    for a in range(11):
+        for b in range(11):
+            v = h[a, b]
+            if flip and (a < 3) != (b < 3):
+                v = -v
+            if a < 6:
+                if b < 6:
+                    dFU[q, a, b] = v
+                else:
+                    dFE[q, a, b - 6] = v
+            elif b < 6:
+                dSU[q, a - 6, b] = v
+            else:
+                dSE[q, a - 6, b - 6] = v
+
+
+@njit(cache=True, inline="always")  # in the per-pair loops
 def _add_part(blk, ro, co, q, dFU, dFE, dSU, dSE):
     """Add the 11×11 part (ro, co) of blk to block slot q."""
     for a in range(6):
@@ -133,21 +168,22 @@ def _fill_owned(
     """Pairs p0 … p1 − 1: their off-diagonal slots written, their diagonal parts
     summed into A (n, 11, 11)."""
     sc = np.empty(22)
-    blk = np.empty((22, 22))
+    h = np.empty((2, 11, 11))
     du = np.empty(3)
     A[:] = 0.0
     for p in range(p0, p1):
-        _pair_block(
+        _pair_half(
             p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs,
-            coef_rinf, B, sc, blk, du,
+            coef_rinf, B, sc, h, du,
         )  # fmt: skip
-        _set_part(blk, 0, 11, pos_ij[p], dFU, dFE, dSU, dSE)
-        _set_part(blk, 11, 0, pos_ji[p], dFU, dFE, dSU, dSE)
+        _set_half(h[1], pos_ij[p], False, dFU, dFE, dSU, dSE)
+        _set_half(h[1], pos_ji[p], True, dFU, dFE, dSU, dSE)
         a, b = i[p], j[p]
         for u in range(11):
             for v in range(11):
-                A[a, u, v] += blk[u, v]
-                A[b, u, v] += blk[11 + u, 11 + v]
+                w = h[0, u, v]
+                A[a, u, v] += w
+                A[b, u, v] += -w if (u < 3) != (v < 3) else w
 
 
 @njit(cache=True, inline="always")  # in the fills below
@@ -170,9 +206,12 @@ def _fill_blocks_owned(
     repeated images, no self pairs), serial: those slots are written, the
     diagonal parts summed into acc[0] (n, 11, 11) and then written.  Every slot
     is written, so the block arrays need no zeroing; the sums are those of
-    ``_fill_blocks`` in the same order (bitwise the same operator).  Measured
-    (N = 1024, φ = 0.4, one thread, 2026-12-18): 28 ms against 36 ms with the
-    zeroing and the scattered sums of ``_fill_blocks``."""
+    ``_fill_blocks`` in the same order (bitwise the same operator), and only
+    the (1, ·) parts of each pair block are computed (``lubrication.
+    pair_resistance_half``; the (2, ·) parts are their exact sign flips).
+    Measured (N = 1024, φ = 0.4, one thread, 2026-12-18, loaded machine): 28–30 ms
+    against 38–41 ms with the zeroing, the full blocks and the scattered sums of
+    ``_fill_blocks``."""
     _fill_owned(
         0, r.shape[0], d, r, i, j, pos_ij, pos_ji, h_min, r_lub, t_knots, coef, sing, below,
         below_sing, s0, hs, coef_rinf, B, dFU, dFE, dSU, dSE, acc[0],
