@@ -17,7 +17,8 @@ the simulated time and particle-time (N × time) per CPU-second, their ratio
 (working tree over baseline), and, from one cProfile'd run per revision,
 the split of the window's time into solve (GMRES: far-field, near-field and
 preconditioner applies), operator builds (far field, near field,
-preconditioner), pair search (``Box.pairs``) and driver and output (the rest).
+preconditioner), pair search (``Box.pairs``, ``fsd.verlet.VerletList.pairs``) and
+driver and output (the rest).
 The floor of a step is the far-field applies of its GMRES iterations plus
 one (the issue's definition), timed in the same process at the final
 configuration; ``floor_ratio`` is the cost of a step over that floor.
