@@ -172,3 +172,14 @@ def test_a_run_does_not_depend_on_when_the_list_is_rebuilt(tmp_path, monkeypatch
     assert lists[-1].builds == lists[-1].uses
     for k in kept:
         assert np.array_equal(kept[k], thin[k]), k
+
+
+def test_pair_order_is_the_stable_argsort():
+    """The far field's pair order (a counting sort) is numpy's stable argsort."""
+    from fsd.kernels.cells import pair_order
+
+    rng = np.random.default_rng(9)
+    for n, P in ((1, 5), (7, 0), (50, 3000)):
+        pi, pj = rng.integers(0, n, P), rng.integers(0, n, P)
+        ref = np.argsort(np.minimum(pi, pj), kind="stable")
+        assert np.array_equal(pair_order(pi, pj, n), ref)

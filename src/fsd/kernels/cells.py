@@ -393,3 +393,21 @@ def compact_within(i, j, d, r, img, rc):
             out_r[q] = r[p]
             q += 1
     return out_i, out_j, out_d, out_r, out_img
+
+
+@njit(cache=True)
+def pair_order(pi, pj, n):
+    """The stable order of pairs by min(pi, pj) ∈ [0, n): a counting sort, the
+    permutation ``np.argsort(np.minimum(pi, pj), kind="stable")`` gives."""
+    P = pi.shape[0]
+    start = np.zeros(n + 1, dtype=np.int64)
+    for p in range(P):
+        start[min(pi[p], pj[p]) + 1] += 1
+    for k in range(n):
+        start[k + 1] += start[k]
+    order = np.empty(P, dtype=np.int64)
+    for p in range(P):
+        k = min(pi[p], pj[p])
+        order[start[k]] = p
+        start[k] += 1
+    return order

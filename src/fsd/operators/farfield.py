@@ -25,6 +25,7 @@ import pyfftw
 from .. import tensors
 from ..kernels import ewald_real as er
 from ..kernels import spreading as sp
+from ..kernels.cells import pair_order
 
 #: Largest |tilt| the grid and stencil are built for (Lees–Edwards wraps to ±1/2,
 #: or to ±Lx/(2 Ly) in a box with Lx > Ly; see ``tilt_max``).
@@ -320,7 +321,7 @@ class FarFieldMobility:
         inv = np.empty(n, dtype=np.int64)
         inv[self._perm] = np.arange(n)
         pi, pj = inv[pl.i], inv[pl.j]
-        order = np.argsort(np.minimum(pi, pj), kind="stable")
+        order = pair_order(pi, pj, n)  # stable by min(pi, pj): a counting sort
         self._pi = np.ascontiguousarray(pi[order])
         self._pj = np.ascontiguousarray(pj[order])
         self._pd = np.ascontiguousarray(pl.d[order])
