@@ -17,7 +17,8 @@ the simulated time and particle-time (N × time) per CPU-second, their ratio
 (working tree over baseline), and, from one cProfile'd run per revision,
 the split of the window's time into solve (GMRES: far-field, near-field and
 preconditioner applies), operator builds (far field, near field,
-preconditioner), pair search (``Box.pairs``) and driver and output (the rest).
+preconditioner), pair search (``Box.pairs``, ``fsd.verlet.VerletList.pairs``) and
+driver and output (the rest).
 The floor of a step is the far-field applies of its GMRES iterations plus
 one (the issue's definition), timed in the same process at the final
 configuration; ``floor_ratio`` is the cost of a step over that floor.
@@ -113,7 +114,9 @@ def _profile_split(prof_stats):
                         tot += vals[3]
         return tot
 
-    pairs = cum("pairs", "box.py")
+    # Box.pairs, and the Verlet list's pairs (fsd.verlet) with its own searches once
+    pairs = cum("pairs", "box.py") + cum("pairs", "verlet.py")
+    pairs -= cum_from("pairs", "box.py", "_build", "verlet.py")
     far = cum("__init__", "farfield.py") - cum_from("pairs", "box.py", "__init__", "farfield.py")
     builds = far + cum("update", "nearfield.py") + cum("__init__", "saddle.py")
     solve = cum("gmres", "gmres.py") + cum("_finish", "saddle.py") + cum("rhs", "saddle.py")
