@@ -176,3 +176,21 @@ def test_the_packaged_table_has_resolved_rows_with_provenance():
     readme = (resources.files("fsd") / "data" / "d0" / "README.md").read_text()
     for _, r in ok.iterrows():  # every row is documented
         assert f"{r['phi']:g}" in readme
+
+
+def test_fig_d0_draws_the_table_and_curves_of_reduce_run_d0(tmp_path, long_run):
+    """The per-run reduction, the merge and the figure, as the workflow chains them."""
+    from fsd.analysis.figures import fig_d0
+    from fsd.analysis.figures.data import merge_d0, reduce_run_d0
+
+    nc = tmp_path / "run.nc"
+    long_run.to_netcdf(nc)
+    row = reduce_run_d0(nc, tmp_path / "d0.csv", tmp_path / "d0_curves.csv", groups=4)
+    assert row["resolved"] and row["B2"] == 0.2
+    table = merge_d0([tmp_path / "d0.csv"], tmp_path / "table.csv")
+    assert len(table) == 1 and bool(table["resolved"].iloc[0])
+    curves = pd.read_csv(tmp_path / "d0_curves.csv")
+    assert {"lag", "msd_over_6t", "slope_over_6", "C_p", "phi", "B2", "seed"} <= set(curves)
+    png = tmp_path / "fig_d0.png"
+    fig_d0(tmp_path / "table.csv", tmp_path / "d0_curves.csv", png=png)
+    assert png.stat().st_size > 1000

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 
-from . import _groups as G
 from . import _style as S
 
 
@@ -12,7 +12,7 @@ from . import _style as S
 def fig_d0(table, curves, pdf=None, png=None):
     """(a) ⟨|Δr|²⟩/6τ against lag, one line per run, with each point's D0 ± error over its
     fit window; (b) the orientation autocorrelation C_p(τ), with e⁻¹ and e⁻²."""
-    tab, cur = G.table(table), G.table(curves)
+    tab, cur = (t if isinstance(t, pd.DataFrame) else pd.read_csv(t) for t in (table, curves))
     fig, (a, b) = S.figure(1, 2)
     points = tab.groupby(["N", "phi", "B2"]) if len(tab) else []
     cols = S.colors(max(len(tab), 1))
