@@ -9,22 +9,28 @@
 # the default run's four runs (results/runs/decider/, results/configs/decider/)
 # can be copied into RUNDIR/results and are not run again.
 #
-# Why 40 seeds of t_end = 400: one N = 128 run's <p_x p_y> wanders by the
-# +-0.023 of N independent directions with a memory of ~100 time units, so a
-# steady window of ~300 gives 0.023 sqrt(2 x 100/300) = 0.019 per seed, and
-# 0.019/sqrt(40) = 0.003 per case.  Longer runs do not help much (each seed
-# loses ~100 to its transient; the error per CPU-hour is nearly the same) and
-# the seeds carry the spread across initial conditions that one long run's
-# block error does not see.  Larger N does not buy precision per CPU-hour
-# either (config/workstation.yaml header: the cost per particle-time is flat
-# from N = 128 up).  The paper's KD exponents read through eq:visc_sq predict
-# +0.06 (pullers) and -0.11 (pushers) at Pe ~ 1 (config/config.yaml, decider),
-# so the signs are decided at >= 20 sigma if the paper holds, and "not there
-# at 2 sigma" means |<p_x p_y>| < 0.006.
+# Why 24 seeds of t_end = 400.  Measured (2026-12-18, the default run's
+# decider, seeds 1-4, N = 128, fsd.analysis.tables.average_seeds): pullers
+# <p_x p_y> = +0.0044 +- 0.0046, pushers -0.0290 +- 0.0063 (errors across the
+# seeds; the single runs' block errors are 0.002-0.009), eta_r 7.25 +- 0.18
+# and 9.42 +- 0.43; steady windows 206-392 after transients of 8-194.  So the
+# error per case is 0.0046-0.0063 x sqrt(4/n) for n seeds: 0.0019-0.0026 at
+# n = 24 (0.003 needs 10 and 18 seeds; 24 leave room for the uncertainty of
+# a spread measured from four).  The prediction before the run was 0.019 per
+# seed (N = 128: +-0.023 of independent directions, memory ~100, window
+# ~300); the measured 0.009-0.013 per seed is below it.  Longer runs do not
+# help much (each seed loses up to ~200 to its transient; the error per
+# CPU-hour is nearly the same) and the seeds carry the spread across initial
+# conditions that one long run's block error does not see.  Larger N does not
+# buy precision per CPU-hour either (config/workstation.yaml header: the cost
+# per particle-time is flat from N = 128 up).  The paper's KD exponents read
+# through eq:visc_sq predict +0.06 (pullers) and -0.11 (pushers) at Pe ~ 1
+# (config/config.yaml, decider), so "not there at 2 sigma" is |<p_x p_y>| <
+# 0.005 at n = 24.
 # Pe: the packaged D0 table (src/fsd/data/d0/), like config/config.yaml.
-# Cost: see `snakemake cost` (about 20 CPU hours; several days of a 2-core
-# machine in parts: the jobs resume from their checkpoints).
-description: "decider: pullers against pushers at phi = 0.4, Pe ~ 3, N = 128, 40 seeds of t = 400"
+# Cost: see `snakemake cost` (about 11 CPU hours; days of a 2-core machine in
+# parts: the jobs resume from their checkpoints).
+description: "decider: pullers against pushers at phi = 0.4, Pe ~ 3, N = 128, 24 seeds of t = 400"
 figures: [fig_pxpy]
 reduce: {groups: 8}
 scenes:
@@ -39,7 +45,7 @@ scenes:
     cases: [{B2: 0.2}, {B2: -0.2}]
     shear_rate: [0.015]    # Pe ~ 3 with D0 ~ 5e-3 at phi = 0.4
     seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20,
-            21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40]
+            21, 22, 23, 24]
     dt: 0.025
     t_end: 400.0           # 4 orientation memories
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
