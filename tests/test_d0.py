@@ -187,6 +187,19 @@ def test_fig_d0_draws_the_table_and_curves_of_reduce_run_d0(tmp_path, long_run):
     long_run.to_netcdf(nc)
     row = reduce_run_d0(nc, tmp_path / "d0.csv", tmp_path / "d0_curves.csv", groups=4)
     assert row["resolved"] and row["B2"] == 0.2
+    # a second |B2| at the same phi: the log states the tau_a scaling check
+    half = long_run.copy()
+    half.attrs["B2"] = 0.1
+    nc2 = tmp_path / "run2.nc"
+    half.to_netcdf(nc2)
+    reduce_run_d0(nc2, tmp_path / "d0b.csv", tmp_path / "d0b_curves.csv", groups=4)
+    log = tmp_path / "merge.log"
+    table = merge_d0([tmp_path / "d0.csv", tmp_path / "d0b.csv"], tmp_path / "both.csv", log=log)
+    assert len(table) == 2
+    # the same D0 at half the |B2|: twice the tau_a scaling
+    assert "tau_a scaling at phi = 0.4: D0(B2 = 0.2)/D0(B2 = 0.1) x |B2_ref/B2| = 0.500" in (
+        log.read_text()
+    )
     table = merge_d0([tmp_path / "d0.csv"], tmp_path / "table.csv")
     assert len(table) == 1 and bool(table["resolved"].iloc[0])
     curves = pd.read_csv(tmp_path / "d0_curves.csv")

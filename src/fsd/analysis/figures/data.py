@@ -111,13 +111,20 @@ def reduce_run_d0(trajectory, row_out, curves_out, *, groups: int = 8) -> dict:
 
 def merge_d0(paths, out, log=None) -> pd.DataFrame:
     """The D0 table (:func:`fsd.analysis.d0.d0_table`) of the per-run rows of :func:`reduce_run_d0`."""
-    from ..d0 import d0_table
+    from ..d0 import d0_table, tau_a_scaling
 
     rows = T.merge_tables(list(paths))
     table = d0_table(rows)
     T.write_table(table, out)
     n_ok = int(table["resolved"].sum()) if len(table) else 0
-    _log(log, f"D0 of {len(rows)} runs: {len(table)} points, {n_ok} resolved: {out}")
+    lines = [f"D0 of {len(rows)} runs: {len(table)} points, {n_ok} resolved: {out}"]
+    for phi in sorted(table["phi"].unique()) if len(table) else []:
+        for r in tau_a_scaling(table, phi).itertuples():  # D0 ∝ |B2|: ratio 1
+            lines.append(
+                f"tau_a scaling at phi = {phi:g}: D0(B2 = {r.B2:g})/D0(B2 = {r.B2_ref:g}) "
+                f"x |B2_ref/B2| = {r.ratio:.3f} +- {r.ratio_err:.3f}"
+            )
+    _log(log, "\n".join(lines))
     return table
 
 
