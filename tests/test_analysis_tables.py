@@ -181,3 +181,71 @@ def test_transient_run_is_marked_and_stationary_run_is_not(rng):
     st = wide.assign(settled=True, status=["complete", "failed: overlap"])
     assert list(S.marked(st)) == [False, True]
     assert list(S.marked(wide.drop(columns=["settled"]))) == [False, False]
+
+
+def test_a_point_of_several_seeds_is_judged_as_an_ensemble():
+    """Drift within single windows does not unsettle a point of >= 3 seeds whose
+    transients ended in long enough windows; a transient or a short window does,
+    and with two seeds every seed must be settled."""
+    from fsd.analysis.tables import average_seeds
+
+    base = dict(N=128, phi=0.4, B1=0.0, B2=0.2, tau_r=np.inf, model="fsd", kind="shaker",
+                shear_rate=0.015, pxpy=0.0, pxpy_err=0.01)  # fmt: skip
+
+    def point(settled, over, window, tau=10.0):
+        return pd.DataFrame(
+            [
+                base | dict(seed=k + 1, settled=s, transient_over=o, window=w, tau_int=tau)
+                for k, (s, o, w) in enumerate(zip(settled, over, window))
+            ]
+        )
+
+    def settled(df):
+        return bool(average_seeds(df)["settled"].iloc[0])
+
+    drifting = point([True, False, True, False], [True] * 4, [300.0] * 4)
+    assert settled(drifting)  # two windows drift: noise across four seeds
+    assert not settled(point([True, False, True, True], [True, False, True, True], [300.0] * 4))
+    assert not settled(point([True, False, True, True], [True] * 4, [300.0, 30.0, 300, 300]))
+    assert not settled(point([True, False], [True, True], [300.0, 300.0]))  # two seeds
+    assert settled(point([True, True], [True, True], [300.0, 300.0]))
+    # tables from before transient_over existed: every seed must be settled
+    old = drifting.drop(columns="transient_over")
+    assert not settled(old)
+    # read back from CSV as text
+    text = drifting.assign(settled=drifting["settled"].astype(str),
+                           transient_over=drifting["transient_over"].astype(str))  # fmt: skip
+    assert settled(text)
+
+
+def test_claims_judge_the_seeds_of_a_point_together():
+    from fsd.analysis.claims import ClaimData
+
+    rows = []
+    for seed, (s, o) in enumerate([(True, True), (False, True), (True, True), (False, True)], 1):
+        rows.append(
+            dict(
+                N=128,
+                phi=0.4,
+                B1=0.0,
+                B2=0.2,
+                tau_r=np.nan,
+                shear_rate=0.015,
+                seed=seed,
+                quantity="pxpy",
+                n_eff=30.0,
+                t0=20.0,
+                settled=s,
+                transient_over=o,
+                window=300.0,
+                tau_int=10.0,
+            )  # fmt: skip
+        )
+    runs = pd.DataFrame(rows)
+    data = ClaimData({}, runs)
+    names = sorted(data.settled)
+    assert len(names) == 4
+    assert data.is_settled(names)  # four seeds, two drifting windows
+    assert not data.is_settled(names[:2])  # two seeds: each must be settled
+    bad = runs.assign(transient_over=[True, False, True, True])
+    assert not ClaimData({}, bad).is_settled(names)

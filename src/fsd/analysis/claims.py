@@ -35,6 +35,7 @@ longer than the correlation time (:func:`samples_factor`).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,6 +43,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .steady import ensemble_settled
 from .tables import RUN_KEYS, average_seeds
 from .theory import (
     PAPER_PHI_M,
@@ -190,8 +192,13 @@ class ClaimData:
             g = runs.groupby("_run")
             self.settled = g["settled"].agg(lambda s: bool(np.all(s.astype(bool)))).to_dict()
             self.t0 = g["t0"].first().to_dict()
+            self.steady = {
+                k: g[k].first().to_dict()
+                for k in ("transient_over", "window", "tau_int")
+                if k in runs.columns
+            }
         else:
-            self.n_eff, self.settled, self.t0 = {}, {}, {}
+            self.n_eff, self.settled, self.t0, self.steady = {}, {}, {}, {}
         for fig, kinds in tables.items():
             self.tables[fig] = {}
             dropped = set()
@@ -227,7 +234,27 @@ class ClaimData:
         return df
 
     def is_settled(self, runs) -> bool:
-        return all(self.settled.get(r, True) for r in runs)
+        """Whether the points behind ``runs`` are at steady state: the seeds of one
+        point judged together (:func:`fsd.analysis.steady.ensemble_settled`)."""
+        points: dict[str, list[str]] = {}
+        for r in runs:
+            points.setdefault(re.sub(r"_s\d+$", "", r), []).append(r)
+        have = len(self.steady) == 3
+        for seeds in points.values():
+            known = [r for r in seeds if r in self.settled]
+            if not known:
+                continue
+            extra = (
+                [
+                    [self.steady[k].get(r) for r in known]
+                    for k in ("transient_over", "window", "tau_int")
+                ]
+                if have and all(r in self.steady["window"] for r in known)
+                else [None, None, None]
+            )
+            if not ensemble_settled([self.settled[r] for r in known], *extra):
+                return False
+        return True
 
     def neff(self, runs, quantity) -> float:
         if quantity is None:

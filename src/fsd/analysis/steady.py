@@ -36,6 +36,8 @@ __all__ = [
     "window_drift",
     "block_average",
     "integrated_autocorrelation_time",
+    "ensemble_settled",
+    "ENSEMBLE_SEEDS",
     "steady_start",
     "steady_mask",
 ]
@@ -275,6 +277,41 @@ def steady_start(times, *series, batch: int = 5, min_taus: float = MIN_WINDOW_TA
         tau_int=float(tau),
         transient_over=bool(over),
     )
+
+
+#: Seeds from which a point's steady state is judged as an ensemble (:func:`ensemble_settled`).
+ENSEMBLE_SEEDS = 3
+
+
+def ensemble_settled(settled, transient_over=None, window=None, tau_int=None) -> bool:
+    """Whether a point of several independent runs (seeds) is at steady state.
+
+    With fewer than :data:`ENSEMBLE_SEEDS` runs, or without the per-run
+    ``transient_over``, ``window`` and ``tau_int``, every run must be
+    ``settled``.  With more, every run's transient must have ended and its
+    window span :data:`MIN_WINDOW_TAUS` correlation times, but a run whose
+    window drifts (:func:`window_drift`) does not unsettle the point: a slow
+    fluctuation that one window cannot average (⟨p_x p_y⟩ with a memory of
+    ~100 in a window of ~300) is a drift within each run and noise across
+    independent runs, which the across-seed error of the point's mean
+    carries (:func:`fsd.analysis.tables.average_seeds`).
+    """
+
+    def truth(v):  # a bool, possibly read back from CSV as text; None for a missing value
+        if v is None or (isinstance(v, float) and math.isnan(v)):
+            return None
+        return str(v).strip().lower() == "true" if isinstance(v, str) else bool(v)
+
+    settled = np.array([bool(truth(v)) for v in np.atleast_1d(settled)], dtype=bool)
+    if transient_over is None or window is None or tau_int is None:
+        return bool(settled.all())
+    over = [truth(v) for v in np.atleast_1d(np.asarray(transient_over, dtype=object))]
+    if settled.size < ENSEMBLE_SEEDS or any(v is None for v in over):
+        return bool(settled.all())  # too few seeds, or tables without transient_over
+    over = np.array(over, dtype=bool)
+    window = np.asarray(window, dtype=np.float64)
+    tau = np.asarray(tau_int, dtype=np.float64)
+    return bool(np.all(over & (window >= MIN_WINDOW_TAUS * tau)))
 
 
 def steady_mask(times, t0: float) -> np.ndarray:

@@ -29,7 +29,7 @@ from .d0 import lookup_d0
 from .dynamics import diffusivities
 from .orientation import orientation_distribution, orientation_observables
 from .rheology import dissipation_series, rest_dissipation, stress_observables
-from .steady import MIN_WINDOW_TAUS
+from .steady import MIN_WINDOW_TAUS, ensemble_settled
 from .structure import structure_observables
 from .theory import abp_swim_diffusivity, peclet_prime
 
@@ -51,7 +51,7 @@ __all__ = [
 RUN_KEYS = ("N", "phi", "B1", "B2", "shear_rate", "tau_r", "seed", "model")
 _MATCH = ("N", "phi", "B1", "B2", "tau_r", "model")
 #: Columns of the steady window in every scalar table (one value per run).
-_STEADY = ("t0", "window", "tau_int", "settled")
+_STEADY = ("t0", "window", "tau_int", "settled", "transient_over")
 
 
 def run_parameters(ds) -> dict:
@@ -110,12 +110,14 @@ def reduce_scalars(
     """
     state = C.run_steady_state(ds)
     window, tau = state.window, state.tau_int
+    over = state.transient_over
     if t0 is None:
         t0 = state.t0
         settled = state.settled
     else:  # a window given by hand: inside a settled automatic one, and long enough
         window = float(C.sample_times(ds)[-1] - t0)
         settled = bool(state.settled and t0 >= state.t0 and window >= MIN_WINDOW_TAUS * tau)
+        over = bool(over and t0 >= state.t0)
     params = run_parameters(ds)
     rows = {}
     rows.update(stress_observables(ds, t0))
@@ -152,6 +154,7 @@ def reduce_scalars(
     df["window"] = float(window)
     df["tau_int"] = float(tau)
     df["settled"] = bool(settled)
+    df["transient_over"] = bool(over)
     return df[list(params) + ["quantity", "value", "stderr", "n_eff"] + list(_STEADY)]
 
 
@@ -352,7 +355,10 @@ def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
     error is the larger of the standard error across seeds (which sees the
     spread of initial conditions that one run's time blocks cannot) and the
     time-block errors combined as for a mean of independent runs,
-    sqrt(Σ σ²)/n.  ``settled`` holds only if it holds for every seed.  With one
+    sqrt(Σ σ²)/n.  ``settled`` holds if every seed settled or, from
+    :data:`fsd.analysis.steady.ENSEMBLE_SEEDS` seeds on, if every seed's
+    transient ended in a long enough window (:func:`.steady.ensemble_settled`:
+    the drift of one window is then noise across the seeds).  With one
     seed the row is unchanged.  A column ``seeds`` gives
     the number of runs averaged; ``seed`` is the smallest of them.
 
@@ -380,8 +386,13 @@ def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
         row["status_reason"] = reason
         row["seed"] = g["seed"].min()
         row["seeds"] = len(g)
-        if "settled" in g.columns:  # a point is at steady state only if every seed is
-            row["settled"] = bool(g["settled"].astype(str).str.lower().eq("true").all())
+        if "settled" in g.columns:  # every seed settled, or an ensemble (ensemble_settled)
+            row["settled"] = ensemble_settled(
+                g["settled"].to_numpy(dtype=object),
+                g["transient_over"].to_numpy(dtype=object) if "transient_over" in g else None,
+                g["window"].to_numpy(dtype=float) if "window" in g else None,
+                g["tau_int"].to_numpy(dtype=float) if "tau_int" in g else None,
+            )
         if len(g) > 1:
             for q in quantities:
                 v = g[q].to_numpy(dtype=float)
