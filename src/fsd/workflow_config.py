@@ -41,7 +41,6 @@ __all__ = [
     "Run",
     "SCENES",
     "OPTIONAL_SCENES",
-    "D0_SCENE",
     "D0_SCENES",
     "FIGURES",
     "PAPER_FIGURES",
@@ -62,10 +61,9 @@ SCENES = ("shakers", "shakers_rest", "abps", "passive", "size", "decider", "d0",
 #: drawn with the shaker families.
 OPTIONAL_SCENES = ("shakers_rest", "decider")
 
-#: The scene of long rest runs whose D0 gives the shakers' Pe (fsd.analysis.d0,
-#: rule d0_table); without it the workflow uses the D0 table packaged with fsd.
-#: ``d0_scaling`` holds rest runs at a second |B2| (fsd.analysis.d0.tau_a_scaling).
-D0_SCENE = "d0"
+#: The scenes of long rest runs whose D0 gives the shakers' Pe (fsd.analysis.d0,
+#: rule d0_table; without them the workflow uses the D0 table packaged with fsd):
+#: ``d0``, and ``d0_scaling`` with rest runs at a second |B2| (fsd.analysis.d0.tau_a_scaling).
 D0_SCENES = ("d0", "d0_scaling")
 
 #: Curve tables of :func:`fsd.analysis.tables.reduce_curves`.
