@@ -295,6 +295,23 @@ def test_scene_orientations_reach_every_run_and_are_checked():
         expand_runs(load_workflow_config(cfg))
 
 
+def test_runs_shared_by_configs_are_configured_alike():
+    """A run name in two configurations is the same run (one archive entry serves both):
+    the decider's seeds 1-4 and the passive scan's gamma-dot = 1 runs are the default's."""
+    runs = {
+        name: expand_runs(load_workflow_config(REPO / "config" / f"{name}.yaml"))
+        for name in ("config", "decider", "passive_scan", "d0")
+    }
+    text = {k: {n: run_config_text(rc) for n, (_, rc) in v.items()} for k, v in runs.items()}
+    for a, b in (("config", "decider"), ("config", "passive_scan"), ("config", "d0")):
+        for name in set(text[a]) & set(text[b]):
+            assert text[a][name] == text[b][name], (a, b, name)
+    shared = set(text["config"]) & set(text["decider"])
+    assert {n.rsplit("_s", 1)[1] for n in shared} == {"1", "2", "3", "4"}
+    assert len(shared) == 8
+    assert len(set(text["config"]) & set(text["passive_scan"])) >= 3
+
+
 def test_run_config_text_round_trips(tmp_path):
     from fsd.runs.config import load_config, validate
 

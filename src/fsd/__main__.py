@@ -1,5 +1,6 @@
 """Command line: ``python -m fsd run CONFIG.yaml [--out PATH] [--resume] [--max-wall 2h]``,
-``python -m fsd export RUN.nc OUT.gsd``, ``python -m fsd cost WORKFLOW.yaml``.
+``python -m fsd export RUN.nc OUT.gsd``, ``python -m fsd cost WORKFLOW.yaml``,
+``python -m fsd archive RESULTS [--to archive]`` (fsd.runs.archive).
 
 Exit status of ``run``: 0 complete; 2 bad input (configuration, existing
 output); 3 a physical failure (overlap, GMRES, NaN, adaptive step at its
@@ -40,7 +41,42 @@ def _parser() -> argparse.ArgumentParser:
     k = sub.add_parser("cost", help="expected CPU hours of a workflow configuration (YAML)")
     k.add_argument("config", help="workflow configuration, e.g. config/paper.yaml")
     k.add_argument("--cores", type=int, default=2, help="cores of the machine (default 2)")
+    a = sub.add_parser(
+        "archive",
+        help="keep the reduced tables of a workflow's finished runs in the run archive",
+    )
+    a.add_argument("results", nargs="?", help="a workflow's results/ directory")
+    a.add_argument("--to", default="archive", help="the archive directory (default: archive)")
+    a.add_argument("--scene", help="only this scene's runs")
+    a.add_argument("--list", action="store_true", help="list the archive instead")
     return ap
+
+
+def _archive(args) -> int:
+    from .runs.archive import ArchiveError, archive_run, archive_summary, finished_runs
+
+    if args.list:
+        for row in archive_summary(args.to):
+            wall = "-" if row["wall_seconds"] is None else f"{row['wall_seconds']:.0f} s"
+            print(f"{row['run']}  {row['status']}  {wall}  {row['git_revision']}  {row['tables']}")
+        return 0
+    if args.results is None:
+        print(
+            "fsd: archive: name a workflow's results/ directory (or pass --list)", file=sys.stderr
+        )
+        return 2
+    names = finished_runs(args.results, args.scene)
+    if not names:
+        print(f"fsd: no finished, reduced runs in {args.results}", file=sys.stderr)
+        return 2
+    failed = 0
+    for name in names:
+        try:
+            print(archive_run(args.results, name, args.to))
+        except ArchiveError as err:
+            print(f"fsd: {err}", file=sys.stderr)
+            failed += 1
+    return 2 if failed else 0
 
 
 # -- fsd export: a trajectory as a GSD file (fsd.runs.export) -------------------
@@ -79,6 +115,8 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "export":
         return _export(args)
+    if args.command == "archive":
+        return _archive(args)
     from .runs.config import ConfigError, dump_config, load_config
     from .runs.driver import EXIT_STOPPED, CheckpointError, RunError, RunStopped, run
 
@@ -87,7 +125,14 @@ def main(argv=None) -> int:
         from .workflow_config import WorkflowConfigError, load_workflow_config
 
         try:
-            print(cost_report(load_workflow_config(args.config), cores=args.cores))
+            cfg = load_workflow_config(args.config)
+            archived = {}
+            if cfg.archive:  # relative to the working directory, like snakemake's
+                from .runs.archive import archived_runs
+                from .workflow_config import expand_runs
+
+                archived = archived_runs(expand_runs(cfg), cfg.archive)
+            print(cost_report(cfg, cores=args.cores, archived=archived))
         except WorkflowConfigError as err:
             print(f"fsd: {err}", file=sys.stderr)
             return 2

@@ -197,13 +197,16 @@ def runtime_minutes(run, rc: dict, threads: int = 1, table=None) -> int:
     return int(math.ceil(RUNTIME_SAFETY * wall / 60.0 + 10.0))
 
 
-def config_cost(cfg, table=None) -> pd.DataFrame:
-    """One row per scene: runs, N, t_end range, CPU hours, longest job, requested run time."""
+def config_cost(cfg, table=None, archived=()) -> pd.DataFrame:
+    """One row per scene: runs, N, t_end range, CPU hours, longest job, requested run time;
+    ``archived_runs`` and ``archived_cpu_h`` of those, the runs named in ``archived``
+    (``scene/point``: the run archive holds them, fsd.runs.archive)."""
     from .workflow_config import expand_runs
 
     table = load_cost_table() if table is None else table
+    archived = set(archived)
     rows: dict[str, dict] = {}
-    for _name, (run, rc) in expand_runs(cfg).items():
+    for name, (run, rc) in expand_runs(cfg).items():
         scene = getattr(cfg.scenes, run.scene)
         c = run_cost(run, rc, scene.threads, table)
         asked = scene.resources.runtime
@@ -223,8 +226,13 @@ def config_cost(cfg, table=None) -> pd.DataFrame:
                 "runtime_max": 0,
                 "short": 0,
                 "threads": scene.threads,
+                "archived_runs": 0,
+                "archived_cpu_h": 0.0,
             },
         )
+        if name in archived:
+            r["archived_runs"] += 1
+            r["archived_cpu_h"] += c.cpu_s / 3600.0
         r["runs"] += 1
         r["N"].add(run.N)
         r["t_end_min"] = min(r["t_end_min"], rc["t_end"])
@@ -241,9 +249,10 @@ def config_cost(cfg, table=None) -> pd.DataFrame:
     return out
 
 
-def cost_report(cfg, cores: int = 2, table=None) -> str:
-    """The text ``snakemake cost`` prints: per scene and in total, and the time on ``cores``."""
-    df = config_cost(cfg, table)
+def cost_report(cfg, cores: int = 2, table=None, archived=()) -> str:
+    """The text ``snakemake cost`` prints: per scene and in total, and the time on ``cores``;
+    with ``archived`` (run names the run archive holds), what is left to run."""
+    df = config_cost(cfg, table, archived)
     lines = [
         "expected cost (fsd/data/cost/cost_table.csv; one thread per run, CPU time)",
         f"{'scene':<13}{'runs':>6} {'N':<16}{'t_end':>13}{'CPU h':>10}"
@@ -264,6 +273,18 @@ def cost_report(cfg, cores: int = 2, table=None) -> str:
     total = float(df["cpu_h"].sum()) if len(df) else 0.0
     longest = float(df["longest_job_h"].max()) if len(df) else 0.0
     lines.append(f"total: {total:.2f} CPU hours")
+    if len(df) and df["archived_runs"].sum():
+        done = float(df["archived_cpu_h"].sum())
+        per_scene = ", ".join(
+            f"{r['scene']} {r['archived_runs']}/{r['runs']}"
+            for _, r in df.iterrows()
+            if r["archived_runs"]
+        )
+        lines.append(
+            f"in the run archive: {int(df['archived_runs'].sum())} runs ({per_scene}), "
+            f"{done:.2f} CPU hours; left to run: {total - done:.2f} CPU hours"
+        )
+        total -= done
     if len(df) and (df["threads"] > 1).any():
         lines.append(
             f"core hours reserved (threads x wall time, no gain from threads assumed): "
@@ -277,9 +298,9 @@ def cost_report(cfg, cores: int = 2, table=None) -> str:
     return "\n".join(lines)
 
 
-def print_cost_report(cfg, cores: int = 2, log=None) -> str:
+def print_cost_report(cfg, cores: int = 2, log=None, archived=()) -> str:
     """Print :func:`cost_report` (and write it to ``log``); the ``snakemake cost`` rule."""
-    text = cost_report(cfg, cores=cores)
+    text = cost_report(cfg, cores=cores, archived=archived)
     print(text)
     if log is not None:
         with open(log, "w") as fh:

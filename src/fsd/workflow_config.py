@@ -320,6 +320,13 @@ class WorkflowConfig(_Strict):
         "fsd); default: the scenes d0 and d0_scaling that are configured, else packaged",
     )
 
+    archive: str | None = Field(
+        "archive",
+        description="the run archive (fsd.runs.archive), relative to the workflow's "
+        "directory: a run whose configuration it holds takes its tables from there "
+        "instead of running; null: run everything",
+    )
+
     def d0_scenes(self) -> list[str]:
         """The scenes whose rest runs give the D0 table; empty: the packaged table."""
         if self.d0_from == "packaged":

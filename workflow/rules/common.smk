@@ -1,11 +1,13 @@
 # Configuration, run expansion and wildcard constraints shared by every rule.
 import sys
+from pathlib import Path
 
 import yaml
 
 import fsd
 from fsd.analysis.figures import module_file
 from fsd.cost import print_cost_report, runtime_minutes
+from fsd.runs.archive import archived_runs
 from fsd.workflow_config import (
     CURVES,
     FIGURES,
@@ -33,6 +35,11 @@ except WorkflowConfigError as _err:
 RUNS = expand_runs(CFG)  # "scene/point" -> (Run, run configuration)
 PYTHON = sys.executable
 VERSION = fsd.__version__
+
+# The run archive (fsd.runs.archive): scene/point -> the tables it holds for the
+# run as configured now (none when absent or configured otherwise).
+ARCHIVE = Path(workflow.basedir, CFG.archive) if CFG.archive else None
+ARCHIVED = archived_runs(RUNS, ARCHIVE) if ARCHIVE is not None else {}
 
 
 wildcard_constraints:
@@ -92,6 +99,23 @@ def d0_table_path(fig):
     from fsd.analysis.d0 import packaged_d0_path
 
     return packaged_d0_path()
+
+
+def run_source(wildcards, tables):
+    """Input of a reduction rule: the archived `tables` of the run when the archive
+    holds all of them ({"archived": [...]}), else its trajectory ({"trajectory": ...})."""
+    name = f"{wildcards.scene}/{wildcards.point}"
+    if set(tables) <= set(ARCHIVED.get(name, ())):
+        return {"archived": [str(ARCHIVE / name / f"{t}.csv.gz") for t in tables]}
+    return {"trajectory": f"results/runs/{name}.nc"}
+
+
+def run_record(name):
+    """What says whether run `name` is complete or failed: its trajectory, or the
+    archive's provenance record of it."""
+    if name in ARCHIVED:
+        return str(ARCHIVE / name / "provenance.json")
+    return f"results/runs/{name}.nc"
 
 
 def fig_tables(fig, kind, pattern):

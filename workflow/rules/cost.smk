@@ -6,10 +6,11 @@
 
 
 rule cost:
-    """Print the expected CPU hours of every scene of the configuration and in total
-    (also written to the log)."""
+    """Print the expected CPU hours of every scene of the configuration and in total,
+    and what is left once the runs in the run archive are taken from there (also
+    written to the log)."""
     log:
         "results/logs/cost.log",
     localrule: True
     run:
-        print_cost_report(CFG, cores=workflow.cores or 1, log=log[0])
+        print_cost_report(CFG, cores=workflow.cores or 1, log=log[0], archived=ARCHIVED)

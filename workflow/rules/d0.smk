@@ -7,7 +7,7 @@
 rule reduce_d0:
     """D0 of one long rest run, with the checks that it resolves it (C_p decayed, MSD linear)."""
     input:
-        "results/runs/{scene}/{point}.nc",
+        unpack(lambda wc: run_source(wc, ("d0", "d0_curves"))),
     output:
         row="results/tables/runs/{scene}/{point}/d0.csv",
         curves="results/tables/runs/{scene}/{point}/d0_curves.csv",

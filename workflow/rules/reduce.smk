@@ -5,7 +5,7 @@
 rule reduce_run:
     """Scalar observables (steady means with errors) and time series of one run."""
     input:
-        "results/runs/{scene}/{point}.nc",
+        unpack(lambda wc: run_source(wc, ("scalars", "samples", "frames"))),
     output:
         scalars="results/tables/runs/{scene}/{point}/scalars.csv",
         samples="results/tables/runs/{scene}/{point}/samples.csv",
@@ -27,7 +27,7 @@ rule reduce_run:
 rule reduce_curves:
     """Curve tables of one run: g(r), p.r near contact, g(r, theta), P(r), P(p)."""
     input:
-        "results/runs/{scene}/{point}.nc",
+        unpack(lambda wc: run_source(wc, CURVES)),
     output:
         expand("results/tables/runs/{{scene}}/{{point}}/{curve}.csv", curve=CURVES),
     log:

@@ -59,7 +59,7 @@ rule failures:
     """Runs that stopped on a physical failure (overlap, GMRES, adaptive step at its
     floor): one row each with the reason, for the report (empty when every run is complete)."""
     input:
-        [f"results/runs/{name}.nc" for name in sorted(set(FIGURE_RUNS + D0_RUNS))],
+        [run_record(name) for name in sorted(set(FIGURE_RUNS + D0_RUNS))],
     output:
         report(
             "results/tables/failures.csv", caption="../report/failures.rst", category="Runs"

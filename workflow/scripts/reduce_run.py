@@ -1,9 +1,17 @@
 """Thin wrapper: scalar and time-series tables of one run (fsd.analysis.figures.data.reduce_run)."""
 
 from fsd.analysis.figures.data import log_to, reduce_run
+from fsd.runs.archive import restore_tables
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with log_to(sm.log[0]):
-    reduce_run(
-        sm.input[0], sm.output.scalars, sm.output.samples, sm.output.frames, groups=sm.params.groups
-    )
+    if "archived" in sm.input.keys():  # the run archive holds them (fsd.runs.archive)
+        print("\n".join(map(str, restore_tables(sm.input.archived, list(sm.output)))))
+    else:
+        reduce_run(
+            sm.input.trajectory,
+            sm.output.scalars,
+            sm.output.samples,
+            sm.output.frames,
+            groups=sm.params.groups,
+        )

@@ -8,6 +8,7 @@ only reads trajectories, writes the CSV tables and selects rows.
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 import sys
 from pathlib import Path
@@ -131,16 +132,22 @@ def merge_d0(paths, out, log=None) -> pd.DataFrame:
 def list_failures(trajectories, out, log=None) -> pd.DataFrame:
     """The runs whose trajectory says ``status`` = "failed": columns ``run`` and
     ``status_reason`` (``run`` is ``<scene>/<point>`` for workflow paths
-    ``results/runs/<scene>/<point>.nc``).  The table is written even when empty."""
+    ``results/runs/<scene>/<point>.nc``).  An archived run is given by its
+    ``archive/<scene>/<point>/provenance.json`` (fsd.runs.archive), which holds
+    the trajectory's status.  The table is written even when empty."""
     from ...runs.trajectory import read_status
 
     paths = [Path(p) for p in trajectories]
     rows = []
     for p in paths:
-        status, reason = read_status(p)
+        if p.name == "provenance.json":
+            rec = json.loads(p.read_text())["trajectory"]
+            status, reason, run = rec["status"], rec["status_reason"], p.parent
+        else:
+            (status, reason), run = read_status(p), p.with_suffix("")
         if status != "complete":
             rows.append(
-                {"run": f"{p.parent.name}/{p.stem}", "status": status, "status_reason": reason}
+                {"run": f"{run.parent.name}/{run.name}", "status": status, "status_reason": reason}
             )
     df = pd.DataFrame(rows, columns=["run", "status", "status_reason"])
     T.write_table(df, out)

@@ -1,0 +1,154 @@
+"""The run archive (fsd.runs.archive): finished runs' tables kept, restored by the workflow
+in place of their runs, and only for the configuration they were run with."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+import yaml
+from workflow_helpers import copy_workflow, job_stats, run_snakemake
+
+from fsd.__main__ import main as fsd_main
+from fsd.runs.archive import (
+    ArchiveError,
+    archive_run,
+    archived_tables,
+    finished_runs,
+    restore_tables,
+)
+
+# one short run of the size scene: enough for fig_eta_N's table and the failures list
+TINY = {
+    "description": "archive test",
+    "figures": ["fig_eta_N"],
+    "scenes": {
+        "size": {
+            "model": "fsd",
+            "N": [16],
+            "phi": [0.1],
+            "cases": [{"B2": 0.2}],
+            "shear_rate": [0.01],
+            "dt": 0.025,
+            "t_end": 0.5,
+            "output": {"frame_every": 1, "series_every": 1, "checkpoint_every": 40},
+            "resources": {"mem_mb": 500, "runtime": 5},
+        }
+    },
+}
+RUN = "size/N16_phi0.1_B10_B20.2_trinf_gd0.01_s1"
+TARGETS = ("results/tables/fig_eta_N/scalars.csv", "results/tables/failures.csv")
+
+
+def _workflow(tmp_path, name, cfg=TINY):
+    wf = copy_workflow(tmp_path / name)
+    (wf / "config" / "tiny.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return wf
+
+
+@pytest.fixture(scope="module")
+def ran(tmp_path_factory):
+    """A workflow directory whose tiny config ran (one simulation, reduced, merged)."""
+    tmp = tmp_path_factory.mktemp("archive")
+    (tmp / "a").mkdir()
+    wf = _workflow(tmp, "a")
+    res = run_snakemake(wf, "-j2", *TARGETS, "--configfile", "config/tiny.yaml")
+    assert res.returncode == 0, res.stderr[-3000:]
+    return wf
+
+
+def test_a_restored_run_gives_the_same_tables_without_running(ran, tmp_path, capsys):
+    (tmp_path / "b").mkdir()
+    wf = _workflow(tmp_path, "b")
+    assert fsd_main(["archive", str(ran / "results"), "--to", str(wf / "archive")]) == 0
+    prov = json.loads((wf / "archive" / RUN / "provenance.json").read_text())
+    assert prov["trajectory"]["status"] == "complete" and len(prov["trajectory"]["sha256"]) == 64
+    assert "scalars" in prov["tables"]
+    assert fsd_main(["archive", "--list", "--to", str(wf / "archive")]) == 0
+    assert RUN in capsys.readouterr().out
+    res = run_snakemake(wf, "-n", *TARGETS, "--configfile", "config/tiny.yaml")
+    assert res.returncode == 0, res.stderr[-3000:]
+    stats = job_stats(res.stdout + res.stderr)
+    assert "simulate" not in stats and "run_config" not in stats, stats
+    assert stats["reduce_run"] == 1
+    res = run_snakemake(wf, "-j1", *TARGETS, "--configfile", "config/tiny.yaml")
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert not (wf / "results" / "runs").exists()
+    for t in TARGETS:
+        assert (wf / t).read_bytes() == (ran / t).read_bytes(), t
+
+
+def test_a_changed_configuration_runs_again(ran, tmp_path):
+    (tmp_path / "c").mkdir()
+    cfg = json.loads(json.dumps(TINY))
+    cfg["scenes"]["size"]["t_end"] = 0.6
+    wf = _workflow(tmp_path, "c", cfg)
+    shutil.copytree(ran / "results", tmp_path / "results")
+    assert fsd_main(["archive", str(tmp_path / "results"), "--to", str(wf / "archive")]) == 0
+    res = run_snakemake(wf, "-n", *TARGETS, "--configfile", "config/tiny.yaml")
+    stats = job_stats(res.stdout + res.stderr)
+    assert stats.get("simulate") == 1, stats
+    # and with the archive switched off, the unchanged configuration runs too
+    (tmp_path / "d").mkdir()
+    wf2 = _workflow(tmp_path, "d")
+    shutil.copytree(wf / "archive", wf2 / "archive")
+    res = run_snakemake(
+        wf2, "-n", *TARGETS, "--configfile", "config/tiny.yaml", "--config", "archive=null"
+    )
+    assert job_stats(res.stdout + res.stderr).get("simulate") == 1
+
+
+def test_only_finished_reduced_runs_are_archived(ran, tmp_path):
+    results = tmp_path / "results"
+    shutil.copytree(ran / "results", results)
+    assert finished_runs(results) == [RUN]
+    text = (results / "configs" / f"{RUN}.yaml").read_text()
+    out = archive_run(results, RUN, tmp_path / "arch")
+    first = {p.name: p.read_bytes() for p in out.glob("*.csv.gz")}
+    assert archived_tables(tmp_path / "arch", RUN, text) == ["scalars", "samples", "frames"]
+    assert archived_tables(tmp_path / "arch", RUN, text + "# other\n") == []
+    assert archived_tables(tmp_path / "arch", "size/other", text) == []
+    # archiving again writes the same bytes (no time in the gzip header)
+    out = archive_run(results, RUN, tmp_path / "arch")
+    assert {p.name: p.read_bytes() for p in out.glob("*.csv.gz")} == first
+    restored = restore_tables(sorted(out.glob("*.csv.gz")), [tmp_path / "r" / "scalars.csv"])
+    assert (
+        restored[0].read_bytes() == (results / "tables" / "runs" / RUN / "scalars.csv").read_bytes()
+    )
+    with pytest.raises(ArchiveError, match="no table 'rdf'"):
+        restore_tables(sorted(out.glob("*.csv.gz")), [tmp_path / "r" / "rdf.csv"])
+    # an interrupted run, an unreduced run, a run without its configuration
+    parts = results / "runs" / f"{RUN}.nc.parts"
+    parts.mkdir()
+    with pytest.raises(ArchiveError, match="still running or interrupted"):
+        archive_run(results, RUN, tmp_path / "arch")
+    assert finished_runs(results) == []
+    parts.rmdir()
+    (results / "configs" / f"{RUN}.yaml").unlink()
+    with pytest.raises(ArchiveError, match="no run configuration"):
+        archive_run(results, RUN, tmp_path / "arch")
+    shutil.rmtree(results / "tables" / "runs" / RUN)
+    (results / "configs" / f"{RUN}.yaml").write_text(text)
+    with pytest.raises(ArchiveError, match="not reduced"):
+        archive_run(results, RUN, tmp_path / "arch")
+    assert fsd_main(["archive", str(results), "--to", str(tmp_path / "x")]) == 2
+
+
+def test_the_cost_report_subtracts_what_the_archive_holds():
+    from workflow_helpers import REPO
+
+    from fsd.cost import config_cost, cost_report
+    from fsd.workflow_config import expand_runs, load_workflow_config
+
+    cfg = load_workflow_config(REPO / "config" / "decider.yaml")
+    names = sorted(expand_runs(cfg))[:3]
+    df = config_cost(cfg, archived=names)
+    row = df.set_index("scene").loc["decider"]
+    assert row["archived_runs"] == 3 and row["runs"] == 48
+    assert row["archived_cpu_h"] == pytest.approx(row["cpu_h"] * 3 / 48)  # equal runs
+    text = cost_report(cfg, archived=names)
+    left = row["cpu_h"] - row["archived_cpu_h"]
+    assert f"in the run archive: 3 runs (decider 3/48), {row['archived_cpu_h']:.2f}" in text
+    assert f"left to run: {left:.2f} CPU hours" in text
+    assert "in the run archive" not in cost_report(cfg)
