@@ -95,6 +95,9 @@ def job_start(threads: int, repeats: int = 3) -> tuple[float, float]:
 
 
 def measure(N, phi, squirmer, gd, t1, t2, threads):
+    # one step first: a point can be the first to use a code path (N = 16 at phi = 0.4,
+    # whose box repeats images), whose loading from numba's cache would count in t1 only
+    wall(config(N, phi, squirmer, gd, 0.025), threads)
     (w1, c1), (w2, c2) = (wall(config(N, phi, squirmer, gd, t), threads) for t in (t1, t2))
     return w1, w2, c1, c2, max(c2 - c1, 1e-9) / (t2 - t1)
 

@@ -65,7 +65,10 @@
 # at N = 128, 1.4-3.3x that at gamma-dot = 3, plus 3.3 s per job start); the
 # table overestimates a quiet machine by up to 1.5x (its README).  This
 # configuration: 4.5 CPU-hours of simulation by the table, 2.3 h on 2 cores,
-# plus about 0.4 h of reductions and figures.
+# plus about 0.4 h of reductions and figures.  (Remeasured 2026-12-20, after
+# the speed-ups of issue 18: 2.3 CPU-hours, 1.1 h on 2 cores; the decider's
+# t = 400 runs took 424-429 CPU s each, 0.99x the new estimate.  The D0 runs
+# added since, 2.0 CPU-hours: 4.3 CPU-hours, 2.1 h on 2 cores.)
 # What this scale cannot decide, and was cut:
 # - shear rates 0.001, 0.003 and 0.01 of the shakers.  D0 at phi = 0.4 is at
 #   least 5e-3 (MSD of a t = 600 rest run; the t <= 20 runs gave 8e-4), so
@@ -95,10 +98,12 @@
 #   <p_x p_y> = +0.06 and -0.11 at gamma-dot = 0.005, 3x that at 0.015 if
 #   the excess held: a difference of 0.17 or more, >= 10 sigma here.  Its
 #   points are drawn with the shaker families in fig:pxpy and fig:visc.
-#   Their Pe uses the packaged D0 table (src/fsd/data/d0/: long rest runs
-#   of config/d0.yaml, 4.2 CPU-h, which this budget has no room for; at
-#   phi = 0.4 pullers D0 = 5.2e-3 +- 0.5e-3, so Pe = 2.9 at gamma-dot =
-#   0.015; pushers take the pullers' value until their own run is in).
+#   Their Pe, and every shaker's, comes from this configuration's own long
+#   rest runs (scenes d0 and d0_scaling, the runs of config/d0.yaml: 9 runs
+#   of t = 800-1600, 2.0 CPU-h by the cost table of 2026-12-20, which the
+#   remeasured table left room for; rule d0_table, fig_d0).  Before they are
+#   in: the packaged table (src/fsd/data/d0/) has phi = 0.4 pullers D0 =
+#   5.2e-3 +- 0.5e-3, so Pe = 2.9 at gamma-dot = 0.015.
 #   Points without a resolved row of their phi take D0 from their t = 40
 #   rest partners (MSD/6t, several times too small: Pe too large by that
 #   factor; column D0_source says which).
@@ -199,4 +204,34 @@ scenes:
     dt: 0.025
     t_end: 400.0           # 4 orientation memories
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
+    resources: {mem_mb: 1000}
+  d0:
+    description: "long rest runs of shakers for D0 (fsd.analysis.d0)"
+    model: fsd
+    orientations: balanced
+    integrator: adaptive
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
+    N: [128]
+    phi: [0.1, 0.2, 0.3, 0.4]
+    cases: [{B2: 0.2}, {B2: -0.2}]
+    shear_rate: [0]
+    seeds: [1]
+    dt: 0.025
+    t_end: {min: 200, tau_a: 160, max: 2000}  # 800 at |B2| = 0.2 (header)
+    output: {frame_every: 40, series_every: 4, checkpoint_every: 400}
+    resources: {mem_mb: 1000}
+  d0_scaling:
+    description: "B2 = 0.1 at phi = 0.4: the tau_a scaling of D0 (header)"
+    model: fsd
+    orientations: balanced
+    integrator: adaptive
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
+    N: [128]
+    phi: [0.4]
+    cases: [{B2: 0.1}]
+    shear_rate: [0]
+    seeds: [1]
+    dt: 0.025
+    t_end: {min: 200, tau_a: 160, max: 2000}  # 1600 at |B2| = 0.1
+    output: {frame_every: 40, series_every: 4, checkpoint_every: 400}
     resources: {mem_mb: 1000}

@@ -1,7 +1,8 @@
 # D0 of the shakers at the default scale: long rest runs whose MSD is linear and
 # whose orientations have decorrelated (fsd.analysis.d0).  Their table is the one
-# packaged with fsd (src/fsd/data/d0/d0.csv), which gives the Pe of every shaker
-# of config/config.yaml (that config has no budget for these runs):
+# packaged with fsd (src/fsd/data/d0/d0.csv), the Pe of configurations without
+# D0 runs of their own; config/config.yaml has these same scenes (its runs
+# and these are the same runs, shared through the run archive):
 #   snakemake -j2 --configfile config/d0.yaml fig_d0        # runs, results/tables/d0.csv
 #   cp results/tables/d0.csv src/fsd/data/d0/d0.csv         # and update its README
 #   snakemake cost --configfile config/d0.yaml              # the estimate

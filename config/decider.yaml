@@ -28,7 +28,8 @@
 # (config/config.yaml, decider), so "not there at 2 sigma" is |<p_x p_y>| <
 # 0.005 at n = 24.
 # Pe: the packaged D0 table (src/fsd/data/d0/), like config/config.yaml.
-# Cost: see `snakemake cost` (about 11 CPU hours; days of a 2-core machine in
+# Cost: see `snakemake cost` (5.8 CPU hours by the table of 2026-12-20; the
+# runs took 424-429 CPU s each; 11 by the table of 2026-12-17; days of a 2-core machine in
 # parts: the jobs resume from their checkpoints).
 description: "decider: pullers against pushers at phi = 0.4, Pe ~ 3, N = 128, 24 seeds of t = 400"
 figures: [fig_pxpy]

@@ -8,6 +8,9 @@
 # Cost (`snakemake cost`, src/fsd/data/cost/, measured 2026-12-17; high by up
 # to 1.5x on a quiet machine): 272 CPU-hours of simulation, 17 h on 16 cores
 # (one run per core), longest job 5.3 h (size, N = 1024); plus the reductions.
+# By the table remeasured 2026-12-20 (after issue 18's speed-ups): 121
+# CPU-hours, 7.6 h on 16 cores, longest job 2.4 h: room for twice the seeds
+# within the 24 hours, not yet used.
 #
 # N = 256 everywhere but fig:eta-N.  Measured cost per particle and unit time
 # (one thread): N = 16: 41/20 ms (phi = 0.1/0.4), 64: 11/19, 128: 9.4/11.8,

@@ -152,3 +152,8 @@ def test_the_cost_report_subtracts_what_the_archive_holds():
     assert f"in the run archive: 3 runs (decider 3/48), {row['archived_cpu_h']:.2f}" in text
     assert f"left to run: {left:.2f} CPU hours" in text
     assert "in the run archive" not in cost_report(cfg)
+    # what the archived runs took against what the table says of them
+    text = cost_report(cfg, archived=names, measured={names[0]: 1800.0, names[1]: 1800.0})
+    est = row["cpu_h"] * 2 / 48
+    assert f"took 1.00 CPU hours where the table estimates {est:.2f}" in text
+    assert f"(measured / estimated = {1.0 / est:.2f})" in text

@@ -1,5 +1,6 @@
 """Cost estimates (fsd.cost) against the measured table and against a measured tiny config."""
 
+import importlib.util
 import os
 import resource
 import subprocess
@@ -35,11 +36,25 @@ def test_estimate_reproduces_the_table_and_interpolates_in_log_n():
     )
 
 
+def _bench_cost_table():
+    spec = importlib.util.spec_from_file_location("cost_table", REPO / "bench" / "cost_table.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def test_cost_of_a_tiny_config_matches_its_measured_time(tmp_path):
     """Two N = 16 jobs run as the simulate rule runs them (a fresh `python -m fsd run`
-    each, one thread).  The estimate is compared with their CPU time, which is their
-    wall time on an idle machine; on a loaded one the wall time is longer by the load
-    and is only printed."""
+    each, one thread), against the estimate.  The table was measured on one machine,
+    and these machines differ by up to 3-5x in speed, so the estimate is first put
+    on this machine's speed by two of the table's own measurements repeated here,
+    the start of a job and the cost per unit time at N = 16, phi = 0.1, gamma-dot =
+    0.1 (bench/cost_table.py); what is tested is the rest of the model (the
+    split into start, set-up and time, the shear-rate factors, solves per unit
+    time) on another configuration: rest and gamma-dot = 1 within 1.5x of the
+    CPU time.  The uncalibrated ratio is printed."""
+    from fsd.cost import _job_start
+
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
     sh = cfg["scenes"]["shakers"]
     sh.update(phi=[0.1], cases=[{"B2": 0.2}], shear_rate=[0, 1], rest_seeds=[1], t_end=4.0)
@@ -48,8 +63,20 @@ def test_cost_of_a_tiny_config_matches_its_measured_time(tmp_path):
     wcfg = load_workflow_config(cfg)
     runs = expand_runs(wcfg)
     assert len(runs) == 2
-    est = sum(run_cost(r, rc).cpu_s for r, rc in runs.values())
+    table = load_cost_table()
+    est = sum(run_cost(r, rc, table=table).cpu_s for r, rc in runs.values())
     assert config_cost(wcfg)["cpu_h"].sum() * 3600 == pytest.approx(est)
+    # this machine's speed against the table's, at the table's own two reference points
+    bench = _bench_cost_table()
+    start_here = bench.job_start(1, repeats=2)[1]
+    per_here = bench.measure(16, 0.1, {"B2": 0.2}, 0.1, 1.0, 4.0, 1)[-1]
+    start = _job_start(table)
+    f_start = start_here / start
+    f_time = per_here / cost_per_time(16, 0.1, table=table)
+    calibrated = sum(
+        f_start * start + f_time * (run_cost(r, rc, table=table).cpu_s - start)
+        for r, rc in runs.values()
+    )
     env = os.environ | {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
@@ -63,5 +90,27 @@ def test_cost_of_a_tiny_config_matches_its_measured_time(tmp_path):
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime
-    print(f"estimate {est:.1f} s, measured CPU {cpu:.1f} s, wall {wall:.1f} s")
-    assert 1 / 1.5 <= est / cpu <= 1.5, (est, cpu, wall)
+    print(
+        f"estimate {est:.1f} s ({est / cpu:.2f}x), on this machine's speed {calibrated:.1f} s "
+        f"(start x{f_start:.2f}, time x{f_time:.2f}); measured CPU {cpu:.1f} s, wall {wall:.1f} s"
+    )
+    assert 1 / 1.5 <= calibrated / cpu <= 1.5, (calibrated, cpu, est, wall)
+
+
+def test_extrapolation_beyond_the_table_ignores_values_lost_in_the_noise():
+    """A set-up (CPU(t1) - t1 x cost per time) at or below zero is noise; its log must not
+    set the power law beyond the largest N, nor may any noisy end segment exceed N^2."""
+    from fsd.cost import MAX_EXPONENT, _interp_logn
+
+    ns = np.array([128.0, 256.0, 512.0, 1024.0])
+    noisy = np.array([0.3, 0.5, 0.0, 0.4])  # the 512 point lost in the noise
+    got = _interp_logn(ns, noisy, 8192)
+    slope = np.log(0.4 / 0.5) / np.log(1024 / 256)  # the segment of the positive values
+    assert got == pytest.approx(0.4 * 8**slope)
+    assert _interp_logn(ns, np.array([0.1, 0.1, 0.1, 1e-6]), 4096) > 0
+    steep = np.array([1.0, 1.0, 1e-3, 10.0])  # 1e-3 -> 10: a slope of 13
+    assert _interp_logn(ns, steep, 2048) == pytest.approx(10.0 * 2**MAX_EXPONENT)
+    assert _interp_logn(ns, np.zeros(4), 2048) == 0.0
+    # the packaged table: the paper config's N = 8192 runs cost a finite, sane amount
+    table = load_cost_table()
+    assert cost_per_time(8192, 0.1, table=table) < cost_per_time(1024, 0.1, table=table) * 8**2

@@ -123,8 +123,13 @@ def test_second_signal_stops_at_once_keeping_the_last_checkpoint(tmp_path, monke
     same(ref, run(BASE, tmp_path / "s.nc", resume=True))
 
 
-def test_max_wall_stops_before_the_budget_and_resumes_bitwise(tmp_path, reference):
-    conf, ref = reference
+def test_max_wall_stops_before_the_budget_and_resumes_bitwise(tmp_path):
+    # three times LONG (about 6 s here on 2026-12-20, where LONG alone took 1.9 s and
+    # so could finish inside the 2 s budget): the run must outlast the budget
+    longer = {**LONG, "t_end": 3.0 * LONG["t_end"]}
+    conf = tmp_path / "longer.yaml"
+    conf.write_text(yaml.safe_dump(longer))
+    ref = arrays(run(longer, tmp_path / "ref.nc"))[0]
     out = tmp_path / "w.nc"
     budget = 2.0
     t0 = time.monotonic()

@@ -57,8 +57,8 @@ def _archive(args) -> int:
 
     if args.list:
         for row in archive_summary(args.to):
-            wall = "-" if row["wall_seconds"] is None else f"{row['wall_seconds']:.0f} s"
-            print(f"{row['run']}  {row['status']}  {wall}  {row['git_revision']}  {row['tables']}")
+            cpu = "-" if row["cpu_seconds"] is None else f"{row['cpu_seconds']:.0f} CPU s"
+            print(f"{row['run']}  {row['status']}  {cpu}  {row['git_revision']}  {row['tables']}")
         return 0
     if args.results is None:
         print(
@@ -126,13 +126,14 @@ def main(argv=None) -> int:
 
         try:
             cfg = load_workflow_config(args.config)
-            archived = {}
+            archived, measured = {}, {}
             if cfg.archive:  # relative to the working directory, like snakemake's
-                from .runs.archive import archived_runs
+                from .runs.archive import archived_cpu_seconds, archived_runs
                 from .workflow_config import expand_runs
 
                 archived = archived_runs(expand_runs(cfg), cfg.archive)
-            print(cost_report(cfg, cores=args.cores, archived=archived))
+                measured = archived_cpu_seconds(cfg.archive, archived)
+            print(cost_report(cfg, cores=args.cores, archived=archived, measured=measured))
         except WorkflowConfigError as err:
             print(f"fsd: {err}", file=sys.stderr)
             return 2

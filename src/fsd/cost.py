@@ -81,16 +81,29 @@ def _grid(table: pd.DataFrame) -> pd.DataFrame:
     return g.assign(setup=_setup(g)).groupby(["N", "phi"], as_index=False).mean(numeric_only=True)
 
 
+#: steepest power of N an extrapolation beyond the table may take (no part of a step
+#: grows faster than N^2; a steeper end segment is noise of the measurement)
+MAX_EXPONENT = 2.0
+
+
 def _interp_logn(ns, vals, n):
-    """log(value) linear in log N; beyond the ends, the power law of the end segment."""
-    ln, lv = np.log(ns), np.log(np.maximum(vals, 1e-12))
+    """log(value) linear in log N; beyond the ends, the power law of the end segment
+    (at most N^MAX_EXPONENT).  Values that are not positive (a difference of two CPU
+    times lost in the noise, e.g. the set-up of a point) are left out: their log
+    would make any slope."""
+    ns, vals = np.asarray(ns, float), np.asarray(vals, float)
+    keep = vals > 0
+    if not keep.any():
+        return 0.0
+    ns, vals = ns[keep], vals[keep]
+    ln, lv = np.log(ns), np.log(vals)
     x = math.log(n)
     if len(ns) == 1:
         return float(vals[0])
     if x <= ln[0]:
         return float(np.exp(lv[0]))  # below the smallest N: no cheaper than measured
     if x >= ln[-1]:
-        slope = (lv[-1] - lv[-2]) / (ln[-1] - ln[-2])
+        slope = min((lv[-1] - lv[-2]) / (ln[-1] - ln[-2]), MAX_EXPONENT)
         return float(np.exp(lv[-1] + slope * (x - ln[-1])))
     return float(np.exp(np.interp(x, ln, lv)))
 
@@ -197,14 +210,16 @@ def runtime_minutes(run, rc: dict, threads: int = 1, table=None) -> int:
     return int(math.ceil(RUNTIME_SAFETY * wall / 60.0 + 10.0))
 
 
-def config_cost(cfg, table=None, archived=()) -> pd.DataFrame:
+def config_cost(cfg, table=None, archived=(), measured=None) -> pd.DataFrame:
     """One row per scene: runs, N, t_end range, CPU hours, longest job, requested run time;
     ``archived_runs`` and ``archived_cpu_h`` of those, the runs named in ``archived``
-    (``scene/point``: the run archive holds them, fsd.runs.archive)."""
+    (``scene/point``: the run archive holds them, fsd.runs.archive); with ``measured``
+    (name -> CPU seconds the archived runs took), ``measured_cpu_h`` and
+    ``measured_estimate_h``, the estimate of those same runs."""
     from .workflow_config import expand_runs
 
     table = load_cost_table() if table is None else table
-    archived = set(archived)
+    archived, measured = set(archived), dict(measured or {})
     rows: dict[str, dict] = {}
     for name, (run, rc) in expand_runs(cfg).items():
         scene = getattr(cfg.scenes, run.scene)
@@ -228,8 +243,13 @@ def config_cost(cfg, table=None, archived=()) -> pd.DataFrame:
                 "threads": scene.threads,
                 "archived_runs": 0,
                 "archived_cpu_h": 0.0,
+                "measured_cpu_h": 0.0,
+                "measured_estimate_h": 0.0,
             },
         )
+        if name in measured:
+            r["measured_cpu_h"] += measured[name] / 3600.0
+            r["measured_estimate_h"] += c.cpu_s / 3600.0
         if name in archived:
             r["archived_runs"] += 1
             r["archived_cpu_h"] += c.cpu_s / 3600.0
@@ -249,10 +269,11 @@ def config_cost(cfg, table=None, archived=()) -> pd.DataFrame:
     return out
 
 
-def cost_report(cfg, cores: int = 2, table=None, archived=()) -> str:
+def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None) -> str:
     """The text ``snakemake cost`` prints: per scene and in total, and the time on ``cores``;
-    with ``archived`` (run names the run archive holds), what is left to run."""
-    df = config_cost(cfg, table, archived)
+    with ``archived`` (run names the run archive holds), what is left to run, and with
+    ``measured`` (their CPU seconds), how the estimate compares with what they took."""
+    df = config_cost(cfg, table, archived, measured)
     lines = [
         "expected cost (fsd/data/cost/cost_table.csv; one thread per run, CPU time)",
         f"{'scene':<13}{'runs':>6} {'N':<16}{'t_end':>13}{'CPU h':>10}"
@@ -285,6 +306,12 @@ def cost_report(cfg, cores: int = 2, table=None, archived=()) -> str:
             f"{done:.2f} CPU hours; left to run: {total - done:.2f} CPU hours"
         )
         total -= done
+    if len(df) and df["measured_estimate_h"].sum():
+        m, e = float(df["measured_cpu_h"].sum()), float(df["measured_estimate_h"].sum())
+        lines.append(
+            f"the archived runs with a recorded CPU time took {m:.2f} CPU hours where the "
+            f"table estimates {e:.2f} (measured / estimated = {m / e:.2f})"
+        )
     if len(df) and (df["threads"] > 1).any():
         lines.append(
             f"core hours reserved (threads x wall time, no gain from threads assumed): "
@@ -298,9 +325,9 @@ def cost_report(cfg, cores: int = 2, table=None, archived=()) -> str:
     return "\n".join(lines)
 
 
-def print_cost_report(cfg, cores: int = 2, log=None, archived=()) -> str:
+def print_cost_report(cfg, cores: int = 2, log=None, archived=(), measured=None) -> str:
     """Print :func:`cost_report` (and write it to ``log``); the ``snakemake cost`` rule."""
-    text = cost_report(cfg, cores=cores, archived=archived)
+    text = cost_report(cfg, cores=cores, archived=archived, measured=measured)
     print(text)
     if log is not None:
         with open(log, "w") as fh:

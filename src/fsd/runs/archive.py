@@ -10,7 +10,7 @@ and a provenance record of the trajectory they came from::
     archive/<scene>/<point>/config.yaml       the run configuration (its text)
     archive/<scene>/<point>/<table>.csv.gz    scalars, samples, frames, curves, d0 ...
     archive/<scene>/<point>/provenance.json   trajectory sha256, status, fsd revision,
-                                              wall time, date archived
+                                              wall and CPU time, date archived
 
 The workflow takes a table from the archive instead of reducing a trajectory
 when the archived configuration is the text the workflow would write for that
@@ -58,12 +58,13 @@ def _gzip_copy(src: Path, dst: Path) -> None:
     tmp.replace(dst)
 
 
-def _wall_seconds(results: Path, name: str) -> float | None:
-    """Wall seconds of the simulate job (Snakemake's benchmark file), if recorded."""
+def _job_seconds(results: Path, name: str, column: str) -> float | None:
+    """A column of the simulate job's Snakemake benchmark file (``s``: wall seconds,
+    ``cpu_time``: CPU seconds), if recorded."""
     tsv = results / "benchmarks" / "simulate" / f"{name}.tsv"
     try:
         head, row = tsv.read_text().splitlines()[:2]
-        return float(dict(zip(head.split("\t"), row.split("\t")))["s"])
+        return float(dict(zip(head.split("\t"), row.split("\t")))[column])
     except (OSError, ValueError, KeyError):
         return None
 
@@ -126,7 +127,8 @@ def archive_run(results, name: str, dest) -> Path:
         "run": name,
         "archived": _dt.date.today().isoformat(),
         "trajectory": record,
-        "wall_seconds": _wall_seconds(results, name),
+        "wall_seconds": _job_seconds(results, name, "s"),
+        "cpu_seconds": _job_seconds(results, name, "cpu_time"),
         "tables": present,
     }
     (out / "provenance.json").write_text(json.dumps(prov, indent=1, sort_keys=True) + "\n")
@@ -180,6 +182,19 @@ def archived_runs(runs: dict, archive) -> dict[str, list[str]]:
     return out
 
 
+def archived_cpu_seconds(archive, names) -> dict[str, float]:
+    """The simulate jobs' CPU seconds of archived runs (their provenance), where recorded."""
+    out = {}
+    for name in names:
+        try:
+            cpu = json.loads((Path(archive) / name / "provenance.json").read_text())["cpu_seconds"]
+        except (OSError, KeyError, ValueError):
+            continue
+        if cpu is not None:
+            out[name] = float(cpu)
+    return out
+
+
 def restore_table(archived, out) -> Path:
     """Write an archived table (``.csv.gz``) as the workflow's ``.csv``."""
     out = Path(out)
@@ -214,6 +229,7 @@ def archive_summary(archive) -> list[dict]:
                 "run": p["run"],
                 "status": p["trajectory"]["status"],
                 "wall_seconds": p["wall_seconds"],
+                "cpu_seconds": p.get("cpu_seconds"),
                 "git_revision": p["trajectory"]["git_revision"],
                 "tables": ",".join(p["tables"]),
             }
