@@ -157,3 +157,25 @@ def test_the_cost_report_subtracts_what_the_archive_holds():
     est = row["cpu_h"] * 2 / 48
     assert f"took 1.00 CPU hours where the table estimates {est:.2f}" in text
     assert f"(measured / estimated = {1.0 / est:.2f})" in text
+
+
+def test_archived_only_takes_the_runs_the_archive_holds_and_nothing_else(ran, tmp_path):
+    """A configuration made part by part: seed 1 archived, seed 2 not.  With
+    archived_only the verdicts come from seed 1 alone, and nothing is simulated."""
+    (tmp_path / "e").mkdir()
+    cfg = json.loads(json.dumps(TINY))
+    cfg["scenes"]["size"]["seeds"] = [1, 2]
+    wf = _workflow(tmp_path, "e", cfg)
+    assert fsd_main(["archive", str(ran / "results"), "--to", str(wf / "archive")]) == 0
+    res = run_snakemake(wf, "-n", *TARGETS, "--configfile", "config/tiny.yaml")
+    assert job_stats(res.stdout + res.stderr).get("simulate") == 1  # seed 2
+    only = ("--configfile", "config/tiny.yaml", "--config", "archived_only=true")
+    res = run_snakemake(wf, "-n", *TARGETS, "results/claims/claims.csv", *only)
+    assert res.returncode == 0, res.stderr[-3000:]
+    stats = job_stats(res.stdout + res.stderr)
+    assert "simulate" not in stats and stats["reduce_run"] == 1 and stats["claims"] == 1, stats
+    # a figure that reads trajectories cannot be drawn from the archive: refused by name
+    res = run_snakemake(
+        wf, "-n", "--configfile", "config/ci.yaml", "--config", "archived_only=true"
+    )
+    assert res.returncode != 0 and "fig_snaps reads trajectories" in res.stdout + res.stderr

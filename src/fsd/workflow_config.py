@@ -326,6 +326,11 @@ class WorkflowConfig(_Strict):
         "directory: a run whose configuration it holds takes its tables from there "
         "instead of running; null: run everything",
     )
+    archived_only: bool = Field(
+        False,
+        description="use only the runs the archive holds (the verdicts so far of a "
+        "configuration made part by part); figures that read trajectories are refused",
+    )
 
     def d0_scenes(self) -> list[str]:
         """The scenes whose rest runs give the D0 table; empty: the packaged table."""

@@ -6,7 +6,7 @@ from fsd.analysis.claims import claims_inputs
 rule claims:
     """A verdict, z-score and cost to decide for every claim of the paper."""
     input:
-        unpack(lambda wc: claims_inputs(CFG)),
+        unpack(lambda wc: claims_inputs(CFG, set(ARCHIVED) if CFG.archived_only else None)),
     output:
         csv="results/claims/claims.csv",
         md="results/claims/claims.md",

@@ -75,16 +75,32 @@ def run_setting(wildcards, key):
     return value
 
 
+def figure_runs(fig):
+    """Run names figure `fig` reads, per table kind (fsd.workflow_config.figure_inputs);
+    with `archived_only`, only those the run archive holds."""
+    kinds = figure_inputs(CFG, fig)
+    if CFG.archived_only:
+        if kinds.get("runs"):
+            raise ValueError(
+                f"\narchived_only: {fig} reads trajectories, which the run archive does "
+                "not keep; leave it out of `figures`"
+            )
+        kinds = {k: [n for n in v if n in ARCHIVED] for k, v in kinds.items()}
+    return kinds
+
+
 def _figure_runs():
     names = set()
     for fig in CFG.figures:
-        for kind_names in figure_inputs(CFG, fig).values():
+        for kind_names in figure_runs(fig).values():
             names.update(kind_names)
     return sorted(names)
 
 
 FIGURE_RUNS = _figure_runs()  # every run some figure reads
 D0_RUNS = CFG.d0_runs()  # the long rest runs behind the D0 table (fsd.analysis.d0)
+if CFG.archived_only:
+    D0_RUNS = [name for name in D0_RUNS if name in ARCHIVED]
 
 
 def d0_table_path(fig):
@@ -120,12 +136,12 @@ def run_record(name):
 
 def fig_tables(fig, kind, pattern):
     """The per-run table paths of figure `fig` for one table kind."""
-    return [pattern.format(run=name) for name in figure_inputs(CFG, fig).get(kind, [])]
+    return [pattern.format(run=name) for name in figure_runs(fig).get(kind, [])]
 
 
 def figure_input(fig):
     """Inputs of figure `fig`: its plotting module and its merged tables."""
-    kinds = figure_inputs(CFG, fig)
+    kinds = figure_runs(fig)
     out = {"code": module_file(fig)}
     for kind in kinds:
         if kind == "runs":

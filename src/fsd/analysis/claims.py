@@ -1923,16 +1923,19 @@ def run_costs(cfg, bench_dir) -> dict:
     return out
 
 
-def claims_inputs(cfg) -> dict:
+def claims_inputs(cfg, only=None) -> dict:
     """Inputs of the workflow rule ``claims``: this module (``code``), the merged tables of
     every configured figure (``<fig>__<kind>``), the per-run scalar tables of every run
-    they show (``run_scalars``: n_eff, steady state, status) and fig:snaps' runs (``snaps``)."""
+    they show (``run_scalars``: n_eff, steady state, status) and fig:snaps' runs (``snaps``).
+    ``only``: a set of run names to keep (the workflow's ``archived_only``)."""
     from ..workflow_config import figure_inputs
 
     out = {"code": __file__}
     names, snaps = set(), []
     for fig in cfg.figures:
         for kind, runs in figure_inputs(cfg, fig).items():
+            if only is not None:
+                runs = [r for r in runs if r in only]
             names.update(runs)
             if kind == "runs":
                 snaps = [f"results/runs/{name}.nc" for name in runs]
