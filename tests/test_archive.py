@@ -112,6 +112,15 @@ def test_only_finished_reduced_runs_are_archived(ran, tmp_path):
     # archiving again writes the same bytes (no time in the gzip header)
     out = archive_run(results, RUN, tmp_path / "arch")
     assert {p.name: p.read_bytes() for p in out.glob("*.csv.gz")} == first
+    # the same name run with another configuration does not overwrite the archived one
+    (results / "configs" / f"{RUN}.yaml").write_text(text + "# other\n")
+    with pytest.raises(ArchiveError, match="another configuration"):
+        archive_run(results, RUN, tmp_path / "arch")
+    assert (out / "config.yaml").read_text() == text
+    archive_run(results, RUN, tmp_path / "arch", replace=True)
+    assert (out / "config.yaml").read_text() == text + "# other\n"
+    (results / "configs" / f"{RUN}.yaml").write_text(text)
+    archive_run(results, RUN, tmp_path / "arch", replace=True)
     restored = restore_tables(sorted(out.glob("*.csv.gz")), [tmp_path / "r" / "scalars.csv"])
     assert (
         restored[0].read_bytes() == (results / "tables" / "runs" / RUN / "scalars.csv").read_bytes()

@@ -49,6 +49,11 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--to", default="archive", help="the archive directory (default: archive)")
     a.add_argument("--scene", help="only this scene's runs")
     a.add_argument("--list", action="store_true", help="list the archive instead")
+    a.add_argument(
+        "--replace",
+        action="store_true",
+        help="overwrite archived runs of the same name but another configuration",
+    )
     return ap
 
 
@@ -72,7 +77,7 @@ def _archive(args) -> int:
     failed = 0
     for name in names:
         try:
-            print(archive_run(args.results, name, args.to))
+            print(archive_run(args.results, name, args.to, replace=args.replace))
         except ArchiveError as err:
             print(f"fsd: {err}", file=sys.stderr)
             failed += 1

@@ -90,13 +90,14 @@ def _trajectory_record(path: Path) -> dict:
     }
 
 
-def archive_run(results, name: str, dest) -> Path:
+def archive_run(results, name: str, dest, *, replace: bool = False) -> Path:
     """Archive run ``name`` (``<scene>/<point>``) of a workflow's ``results`` directory.
 
     The run must be finished (its trajectory complete or failed, no ``.parts``
     directory left) and reduced (``scalars.csv`` or ``d0.csv``); every table of
-    :data:`RUN_TABLES` it has is kept.  An earlier archive of the run is
-    replaced.  Returns the run's archive directory.
+    :data:`RUN_TABLES` it has is kept.  An earlier archive of the same
+    configuration is updated; one of another configuration under the same name
+    is kept (ArchiveError) unless ``replace``.  Returns the run's archive directory.
     """
     results, dest = Path(results), Path(dest)
     traj = results / "runs" / f"{name}.nc"
@@ -117,6 +118,12 @@ def archive_run(results, name: str, dest) -> Path:
     if traj.stat().st_mtime > min((tables / f"{t}.csv").stat().st_mtime for t in present):
         raise ArchiveError(f"{name}: the tables are older than the trajectory; reduce it again")
     out = dest / name
+    old = out / "config.yaml"
+    if old.exists() and old.read_text() != config.read_text() and not replace:
+        raise ArchiveError(
+            f"{name}: the archive holds this run with another configuration ({old}); "
+            "pass --replace to overwrite it"
+        )
     out.mkdir(parents=True, exist_ok=True)
     for old in out.glob("*.csv.gz"):
         old.unlink()
