@@ -370,3 +370,49 @@ def test_anchor6_tilt_plus_and_minus_half_agree(model):
         s = solve(b.wrap(x), b, shear_rate=1.0, orientations=p, B2=0.2, model=model, tol=1e-8)
         out.append(np.concatenate([s.U.ravel(), s.Omega.ravel(), s.S.ravel()]))
     assert np.allclose(out[0], out[1], atol=1e-5 * np.abs(out[0]).max())
+
+
+def test_one_blas_thread_is_reentrant(monkeypatch):
+    """Nested ``one_blas_thread`` contexts ask threadpoolctl once, at the outermost."""
+    import contextlib
+
+    from fsd.model import saddle
+
+    calls = []
+
+    class Controller:
+        @contextlib.contextmanager
+        def limit(self, limits, user_api):
+            calls.append((limits, user_api))
+            yield
+
+    monkeypatch.setattr(saddle, "_BLAS", Controller())
+    with saddle.one_blas_thread():
+        with saddle.one_blas_thread():
+            with saddle.one_blas_thread():
+                pass
+        assert calls == [(1, "blas")]
+    with saddle.one_blas_thread():
+        pass
+    assert calls == [(1, "blas")] * 2
+
+
+def test_preconditioner_matrix_is_scipys_sum_entry_for_entry():
+    """A = R_FU(r < 2.1) + diag(1, 4/3) of the preconditioner, built in one
+    numba pass, is scipy's csr_matrix(close R_FU) + diags(...) entry for entry
+    (pattern, order, values, the exact zeros dropped)."""
+    import scipy.sparse as sp
+
+    from fsd.kernels.ichol import bsr_plus_diagonal
+    from fsd.model.saddle import SELF_RESISTANCE_FU
+    from fsd.operators.nearfield import NearField
+    from fsd.runs.packing import random_packing
+
+    x, _, box = random_packing(64, 0.45, seed=5)
+    near = NearField(x, fsd.Box(box.L, 0.1))
+    diag = np.tile(SELF_RESISTANCE_FU, 64)
+    ref = sp.csr_matrix(near.close_R_FU(2.1)) + sp.diags(diag)
+    ptr, idx, val = bsr_plus_diagonal(*near.close_FU_blocks(2.1), diag)
+    assert (np.asarray(near.close_R_FU(2.1).data) == 0.0).any()  # zeros to drop exist
+    assert np.array_equal(ptr, ref.indptr) and np.array_equal(idx, ref.indices)
+    assert np.array_equal(val, ref.data)

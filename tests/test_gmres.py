@@ -79,3 +79,12 @@ def test_products_a_cold_start_spends_none_on_its_first_residual(rng):
     cycles = -(-it2 // 4)  # iterations in cycles of 4
     assert calls[0] == it2 + cycles - 1
     assert np.linalg.norm(b - A @ x2) <= 1.01e-8 * np.linalg.norm(b)
+
+
+def test_norm_is_numpys_bitwise(rng):
+    """GMRES's norm (the square root of v·v) is np.linalg.norm's, bitwise."""
+    from fsd.model.gmres import _norm
+
+    for n in (1, 7, 17 * 128, 17 * 1024 + 3):
+        v = rng.normal(size=n) * 10.0 ** rng.uniform(-5, 5)
+        assert _norm(v) == float(np.linalg.norm(v))

@@ -83,3 +83,25 @@ def test_preconditioner_cuts_cg_iterations(rng):
         assert np.allclose(A @ x, b, atol=1e-7 * np.linalg.norm(b))
         counts[name] = it[0]
     assert counts["ic0"] < counts["plain"] / 2
+
+
+def test_permuted_lower_triangle_is_scipys_entry_for_entry(rng):
+    """The factor is IC(0) of exactly the matrix scipy's A[perm][:, perm],
+    tril and sort_indices give (pattern, order and values), explicit zeros
+    included."""
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+    from fsd.kernels.ichol import ic0
+
+    A = random_spd(150, 0.03, rng).tocsr()
+    A.data[::7] = 0.0  # explicit zeros off the diagonal stay in the pattern
+    A.setdiag(A.diagonal() + 1.0)
+    A.sort_indices()
+    ic = IncompleteCholesky(A)
+    perm = reverse_cuthill_mckee(A, symmetric_mode=True).astype(np.int64)
+    low = sp.tril(A[perm][:, perm], format="csr")
+    low.sort_indices()
+    assert np.array_equal(ic.perm, perm)
+    assert np.array_equal(ic._indptr, low.indptr) and np.array_equal(ic._indices, low.indices)
+    val, ok, _ = ic0(low.indptr.astype(np.int64), low.indices.astype(np.int64), low.data.copy())
+    assert ok and np.array_equal(ic._val, val)

@@ -213,3 +213,22 @@ def test_adaptive_run_noise_reproduces_exponential_decorrelation(tmp_path):
         c = np.einsum("ij,ij->i", p[f], p[0])
         se = c.std() / math.sqrt(len(c))
         assert abs(c.mean() - math.exp(-2 * d_r * t[f])) < 4 * se, (t[f], c.mean())
+
+
+def test_rotate_cross_product_is_numpys_bitwise():
+    """``rotate`` writes k × p out by components: bitwise the Rodrigues
+    rotation with np.cross."""
+    rng = np.random.default_rng(8)
+    p = rng.normal(size=(200, 3))
+    p /= np.linalg.norm(p, axis=1)[:, None]
+    omega = rng.normal(size=(200, 3))
+    omega[:3] = 0.0  # no rotation: p itself
+    dt = 0.0173
+    theta = omega * dt
+    ang = np.linalg.norm(theta, axis=1)
+    k = theta / np.where(ang > 0, ang, 1.0)[:, None]
+    c, s = np.cos(ang)[:, None], np.sin(ang)[:, None]
+    q = p * c + np.cross(k, p) * s + k * np.einsum("ij,ij->i", k, p)[:, None] * (1.0 - c)
+    q = np.where(ang[:, None] > 0, q, p)
+    ref = q / np.linalg.norm(q, axis=1)[:, None]
+    assert np.array_equal(rotate(p, omega, dt), ref)

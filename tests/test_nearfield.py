@@ -399,3 +399,31 @@ def test_owned_fill_is_the_general_fill_bitwise():
     )  # fmt: skip
     for m, g in zip(split, blocks):
         assert np.abs(m - g).max() <= 1e-13 * np.abs(g).max()
+
+
+def test_numba_products_are_scipys_bitwise():
+    """The solve's products R_FU V, R_FE E, R_SU V, R_SE E go through a numba
+    kernel in scipy's summation order: bitwise scipy's BSR products (on one
+    thread, below the threaded R_FU), also after an update."""
+    import numba
+
+    from fsd.runs.packing import random_packing
+
+    x, _, box = random_packing(128, 0.4, seed=6)
+    box = fsd.Box(box.L, 0.15)
+    rng = np.random.default_rng(11)
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        nf = NearField(x, box)
+        for y in (x, box.wrap(x + 0.1 * rng.normal(size=x.shape))):
+            nf.update(y, box)
+            V = rng.normal(size=6 * 128)
+            E = rng.normal(size=5 * 128)
+            got = (nf.apply_FU(V), nf.apply_FE(E), nf.apply_SU(V), nf.apply_SE(E))
+            ref = (nf.R_FU @ V, nf.R_FE @ E, nf.R_SU @ V, nf.R_SE @ E)
+            for g, r in zip(got, ref):
+                assert g.shape == r.shape
+                assert np.array_equal(g, r)
+    finally:
+        numba.set_num_threads(before)

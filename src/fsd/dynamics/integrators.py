@@ -15,7 +15,11 @@ def rotate(p, omega, dt: float):
     k = theta / safe[:, None]
     c = np.cos(ang)[:, None]
     s = np.sin(ang)[:, None]
-    kxp = np.cross(k, p)
+    # k × p as np.cross computes it (a1 b2 − a2 b1, ...), without its Python
+    kxp = np.empty_like(p)
+    kxp[:, 0] = k[:, 1] * p[:, 2] - k[:, 2] * p[:, 1]
+    kxp[:, 1] = k[:, 2] * p[:, 0] - k[:, 0] * p[:, 2]
+    kxp[:, 2] = k[:, 0] * p[:, 1] - k[:, 1] * p[:, 0]
     kdp = np.einsum("ij,ij->i", k, p)[:, None]
     q = p * c + kxp * s + k * kdp * (1.0 - c)
     q = np.where(ang[:, None] > 0, q, p)

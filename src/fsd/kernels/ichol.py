@@ -86,3 +86,72 @@ def solve_llt(indptr, indices, val, b):
 #: Measured at N = 16384 (6N = 98304 rows): 0.30 ms per column in blocks of
 #: 16, 0.34 in 32, 0.64 in 64 and 0.63 in 128.
 COLUMNS_PER_SWEEP = 16
+
+
+@njit(cache=True)
+def permuted_lower(indptr, indices, data, perm, inv):
+    """The lower triangle of P A Pᵀ in CSR with sorted columns, for A in CSR
+    without duplicates: row r is row perm[r] of A, column c becomes inv[c],
+    entries kept if inv[c] ≤ r, values copied (explicit zeros too).  This is
+    what scipy's ``A[perm][:, perm]``, ``tril`` and ``sort_indices`` give,
+    entry for entry, without their Python (they were most of the
+    preconditioner's build at N = 128)."""
+    n = perm.shape[0]
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    for r in range(n):
+        i = perm[r]
+        c = 0
+        for q in range(indptr[i], indptr[i + 1]):
+            if inv[indices[q]] <= r:
+                c += 1
+        ptr[r + 1] = ptr[r] + c
+    idx = np.empty(ptr[n], dtype=np.int64)
+    val = np.empty(ptr[n])
+    for r in range(n):
+        i = perm[r]
+        lo = ptr[r]
+        k = lo
+        for q in range(indptr[i], indptr[i + 1]):
+            c = inv[indices[q]]
+            if c <= r:
+                w = k  # insertion sort by the new column (rows are short)
+                while w > lo and idx[w - 1] > c:
+                    idx[w] = idx[w - 1]
+                    val[w] = val[w - 1]
+                    w -= 1
+                idx[w] = c
+                val[w] = data[q]
+                k += 1
+    return ptr, idx, val
+
+
+@njit(cache=True)
+def bsr_plus_diagonal(indptr, indices, data, diag):
+    """CSR of B + diag(diag) for a BSR matrix B of square blocks (sorted block
+    columns): rows in order, columns sorted, the sum on the diagonal, and the
+    entries that are exactly zero dropped.  Entry for entry what scipy's
+    ``csr_matrix(B) + diags(diag)`` gives (its sum drops zeros), without its
+    Python."""
+    nb = indptr.shape[0] - 1
+    R = data.shape[1]
+    n = nb * R
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    cap = indices.shape[0] * R * R
+    idx = np.empty(cap, dtype=np.int64)
+    val = np.empty(cap)
+    k = 0
+    for ib in range(nb):
+        for a in range(R):
+            row = ib * R + a
+            for q in range(indptr[ib], indptr[ib + 1]):
+                c0 = indices[q] * R
+                for b in range(R):
+                    v = data[q, a, b]
+                    if c0 + b == row:
+                        v = v + diag[row]
+                    if v != 0.0:
+                        idx[k] = c0 + b
+                        val[k] = v
+                        k += 1
+            ptr[row + 1] = k
+    return ptr, idx[:k].copy(), val[:k].copy()

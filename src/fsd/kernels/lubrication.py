@@ -288,6 +288,18 @@ def lubrication_scalars(
     spline on the uniform knots s0 + k hs (``coef_rinf``).  Order: the 11
     "11" functions, then the 11 "12" functions.
     """
+    buf = np.empty(22)
+    lubrication_scalars_into(
+        s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, out, buf
+    )
+
+
+@njit(cache=True, inline="always")  # in the per-pair loops
+def lubrication_scalars_into(
+    s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, out, buf
+):
+    """``lubrication_scalars`` with the scratch ``buf`` (22,) given (no
+    allocation per pair)."""
     if s >= r_lub:
         for q in range(22):
             out[q] = 0.0
@@ -296,7 +308,6 @@ def lubrication_scalars(
     if xi < h_min:
         xi = h_min
     eval_scalars(xi, t_knots, coef, sing, below, below_sing, out)
-    buf = np.empty(22)
     eval_uniform_cubic(2.0 + xi, s0, hs, coef_rinf, buf)
     for q in range(22):
         out[q] -= buf[q]
@@ -355,6 +366,16 @@ def pair_resistance_half(d, sc, B, out):
     bitwise this."""
     bd = np.empty((5, 3))
     pdd = np.empty(5)
+    ed = np.empty((3, 3))
+    hY = np.empty((5, 3))
+    bb = np.empty((5, 5))
+    pair_resistance_half_into(d, sc, B, out, bd, pdd, ed, hY, bb)
+
+
+@njit(cache=True, inline="always")  # in the per-pair loops
+def pair_resistance_half_into(d, sc, B, out, bd, pdd, ed, hY, bb):
+    """``pair_resistance_half`` with its scratch arrays given: bd (5, 3),
+    pdd (5,), ed (3, 3), hY (5, 3), bb (5, 5) (no allocations per pair)."""
     for p in range(5):
         acc = 0.0
         for i in range(3):
@@ -364,7 +385,6 @@ def pair_resistance_half(d, sc, B, out):
             bd[p, i] = v
             acc += v * d[i]
         pdd[p] = acc
-    ed = np.empty((3, 3))
     ed[0, 0] = 0.0
     ed[1, 1] = 0.0
     ed[2, 2] = 0.0
@@ -374,12 +394,10 @@ def pair_resistance_half(d, sc, B, out):
     ed[2, 0] = d[1]
     ed[1, 2] = d[0]
     ed[2, 1] = -d[0]
-    hY = np.empty((5, 3))
     for p in range(5):
         hY[p, 0] = -2.0 * (bd[p, 1] * d[2] - bd[p, 2] * d[1])
         hY[p, 1] = -2.0 * (bd[p, 2] * d[0] - bd[p, 0] * d[2])
         hY[p, 2] = -2.0 * (bd[p, 0] * d[1] - bd[p, 1] * d[0])
-    bb = np.empty((5, 5))
     for p in range(5):
         for q in range(5):
             bb[p, q] = bd[p, 0] * bd[q, 0] + bd[p, 1] * bd[q, 1] + bd[p, 2] * bd[q, 2]

@@ -23,6 +23,12 @@ from scipy.linalg import solve_triangular
 REORTHOGONALIZE = 1.0 / math.sqrt(2.0)
 
 
+def _norm(v) -> float:
+    """‖v‖₂ of a 1-D float64 array: what ``np.linalg.norm`` computes for one
+    (the square root of ``v.dot(v)``), bitwise, without its Python checks."""
+    return math.sqrt(float(v.dot(v)))
+
+
 def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
     """Solve A x = b to ‖b − A x‖ ≤ tol ‖b‖.
 
@@ -36,7 +42,7 @@ def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
     n = b.shape[0]
     cold = x0 is None
     x = np.zeros(n) if cold else np.array(x0, dtype=np.float64)
-    bnorm = float(np.linalg.norm(b))
+    bnorm = _norm(b)
     if bnorm == 0.0:
         return np.zeros(n), 0, 0.0
     m = max(1, min(restart, n))
@@ -47,7 +53,7 @@ def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
     while True:
         r = b.copy() if cold else b - A(x)  # at x = 0 the residual is b
         cold = False
-        beta = float(np.linalg.norm(r))
+        beta = _norm(r)
         resid = beta / bnorm
         if beta <= target or total >= maxiter:
             return x, total, resid
@@ -61,15 +67,15 @@ def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
         for j in range(m):
             w = A(M(V[j]) if M is not None else V[j])
             Vj = V[: j + 1]
-            w0 = float(np.linalg.norm(w))
+            w0 = _norm(w)
             h = Vj @ w
             w -= h @ Vj
-            hn = float(np.linalg.norm(w))
+            hn = _norm(w)
             if hn < REORTHOGONALIZE * w0:  # cancellation: a second pass (DGKS)
                 h2 = Vj @ w
                 w -= h2 @ Vj
                 h += h2
-                hn = float(np.linalg.norm(w))
+                hn = _norm(w)
             H[: j + 1, j] = h
             H[j + 1, j] = hn
             for i in range(j):  # earlier rotations on the new column

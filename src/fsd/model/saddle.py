@@ -39,20 +39,24 @@ at N = 256 to 50 at N = 4096; with the default modes 21 and 24
 
 from __future__ import annotations
 
+import contextlib
+import threading
 import time
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 
-from ..kernels.ichol import COLUMNS_PER_SWEEP
+from ..kernels.ichol import COLUMNS_PER_SWEEP, bsr_plus_diagonal
 from ..operators.ichol import IncompleteCholesky
 from ..operators.longwave import long_wave_basis
 from .gmres import gmres
 
 _BLAS = None
+_BLAS_DEPTH = threading.local()  # one_blas_thread contexts open in this thread
 
 
+@contextlib.contextmanager
 def one_blas_thread():
     """A context in which BLAS runs on one thread.
 
@@ -62,13 +66,30 @@ def one_blas_thread():
     OpenBLAS threads against 4 microseconds with one).  The same holds for the
     (2 nk × N) by (N × 48) products of the long-wave build: one warm-started
     step at N = 1024 took 0.23 s with threaded BLAS there, 0.08 s without.
+
+    Re-entrant: inside another such context it does nothing (threadpoolctl's
+    limit queries and sets every library each time, ~0.1 ms: at N = 128 the
+    two or three nested contexts of each solve were 2 % of a run).
     """
     global _BLAS
+    depth = getattr(_BLAS_DEPTH, "n", 0)
+    if depth:
+        _BLAS_DEPTH.n = depth + 1
+        try:
+            yield
+        finally:
+            _BLAS_DEPTH.n = depth
+        return
     if _BLAS is None:
         from threadpoolctl import ThreadpoolController
 
         _BLAS = ThreadpoolController()
-    return _BLAS.limit(limits=1, user_api="blas")
+    with _BLAS.limit(limits=1, user_api="blas"):
+        _BLAS_DEPTH.n = 1
+        try:
+            yield
+        finally:
+            _BLAS_DEPTH.n = 0
 
 
 #: isolated-sphere self mobilities per packed slot [F(3), L(3), S(5)]
@@ -155,7 +176,9 @@ class SaddlePointSolver:
             return
         diag = np.tile(SELF_RESISTANCE_FU, n)
         if near is not None and precondition:
-            A = sp.csr_matrix(near.close_R_FU(r_precond)) + sp.diags(diag)
+            # csr_matrix(close R_FU) + diags(diag), entry for entry, in one pass
+            ptr, idx, val = bsr_plus_diagonal(*near.close_FU_blocks(r_precond), diag)
+            A = sp.csr_matrix((val, idx, ptr), shape=(6 * n, 6 * n))
         else:
             A = sp.diags(diag, format="csr")
         self._schur = IncompleteCholesky(A) if precondition else None
@@ -260,7 +283,7 @@ class SaddlePointSolver:
         b1[:, 6:] = E_tilde
         b2 = np.array(F_ext, dtype=np.float64).reshape(n, 6)
         if self.near is not None:
-            b2 += (self.near.R_FE @ np.asarray(E_tilde).ravel()).reshape(n, 6)
+            b2 += self.near.apply_FE(np.asarray(E_tilde).ravel()).reshape(n, 6)
         return np.concatenate([b1.ravel(), b2.ravel()])
 
     # -- the solve -----------------------------------------------------------
@@ -307,7 +330,7 @@ class SaddlePointSolver:
         S = lam[:, 6:].copy()
         if self.near is not None:
             E = np.asarray(E_tilde, dtype=np.float64).ravel()
-            S += (-(self.near.R_SU @ V.ravel()) + self.near.R_SE @ E).reshape(self.n, 5)
+            S += (-self.near.apply_SU(V.ravel()) + self.near.apply_SE(E)).reshape(self.n, 5)
         return SaddleSolution(
             V=V.copy(), multipoles=lam.copy(), S=S, iterations=iterations, residual=residual, z=z
         )

@@ -13,7 +13,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-from ..kernels.ichol import COLUMNS_PER_SWEEP, ic0, solve_llt
+from ..kernels.ichol import COLUMNS_PER_SWEEP, ic0, permuted_lower, solve_llt
 
 
 class FactorizationError(RuntimeError):
@@ -27,18 +27,22 @@ class IncompleteCholesky:
         if A.shape != (n, n):
             raise ValueError(f"IncompleteCholesky: matrix must be square, got {A.shape}")
         self.n = n
+        if not A.has_canonical_format:
+            A = A.copy()
+            A.sum_duplicates()
         self.perm = reverse_cuthill_mckee(A, symmetric_mode=True).astype(np.int64)
-        Ap = A[self.perm][:, self.perm]
-        low = sp.tril(Ap, format="csr")
-        low.sort_indices()
-        diag = Ap.diagonal()
+        inv = np.empty_like(self.perm)
+        inv[self.perm] = np.arange(n)
+        diag = A.diagonal()[self.perm]
         if np.any(diag <= 0):
             raise FactorizationError("IncompleteCholesky: the diagonal must be positive")
-        # every row must end with its diagonal entry: it does after sort_indices,
-        # since the lower triangle's largest column in row i is i itself
-        self._indptr = low.indptr.astype(np.int64)
-        self._indices = low.indices.astype(np.int64)
-        base = low.data.copy()
+        # the lower triangle of the permuted A, columns sorted (kernels.ichol.
+        # permuted_lower: scipy's A[perm][:, perm], tril, sort_indices, entry
+        # for entry); every row ends with its diagonal entry, since the lower
+        # triangle's largest column in row i is i itself
+        self._indptr, self._indices, base = permuted_lower(
+            A.indptr.astype(np.int64), A.indices.astype(np.int64), A.data, self.perm, inv
+        )
         diag_pos = self._indptr[1:] - 1
         if not np.array_equal(self._indices[diag_pos], np.arange(n)):
             raise FactorizationError("IncompleteCholesky: a diagonal entry is missing")
@@ -58,8 +62,7 @@ class IncompleteCholesky:
             raise FactorizationError(
                 f"IncompleteCholesky: no positive factor after {max_tries} shifts (last {alpha:g})"
             )
-        self._inv = np.empty_like(self.perm)
-        self._inv[self.perm] = np.arange(n)
+        self._inv = inv
 
     @property
     def L(self) -> sp.csr_matrix:

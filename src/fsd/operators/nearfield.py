@@ -52,37 +52,90 @@ def _pair_block(
 
 @njit(cache=True, inline="always")  # in the per-pair loops
 def _pair_half(
-    p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B, sc, h, du
-):
+    p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B, sc, h,
+    du, w22, bd, pdd, ed, hY, bb,
+):  # fmt: skip
     """The (1, 1) and (1, 2) parts of pair p's block into h (2, 11, 11)
-    (``lubrication.pair_resistance_half``; sc, du: scratch)."""
+    (``lubrication.pair_resistance_half``; the rest: scratch, allocated once
+    per fill rather than once per pair)."""
     s = r[p]
     for k in range(3):
         du[k] = d[p, k] / s
-    _lub.lubrication_scalars(
-        s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, sc
+    _lub.lubrication_scalars_into(
+        s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, sc, w22
     )
-    _lub.pair_resistance_half(du, sc, B, h)
+    _lub.pair_resistance_half_into(du, sc, B, h, bd, pdd, ed, hY, bb)
 
 
 @njit(cache=True, inline="always")  # in the per-pair loops
-def _set_half(h, q, flip, dFU, dFE, dSU, dSE):
-    """Write the 11×11 part h into block slot q, its entries odd in d negated
-    when ``flip`` (the (2, ·) parts)."""
-    for a in range(11):
-        for b in range(11):
+def _set_half_both(h, q, qf, dFU, dFE, dSU, dSE):
+    """Write the 11×11 part h into block slot q, and into slot qf with its
+    entries odd in d negated (rows or columns 0–2 against the rest: the (2, ·)
+    parts), in loops over the sub-blocks of one parity each (no branch per
+    entry)."""
+    for a in range(3):
+        for b in range(3):
             v = h[a, b]
-            if flip and (a < 3) != (b < 3):
-                v = -v
-            if a < 6:
-                if b < 6:
-                    dFU[q, a, b] = v
-                else:
-                    dFE[q, a, b - 6] = v
-            elif b < 6:
-                dSU[q, a - 6, b] = v
-            else:
-                dSE[q, a - 6, b - 6] = v
+            dFU[q, a, b] = v
+            dFU[qf, a, b] = v
+        for b in range(3, 6):
+            v = h[a, b]
+            dFU[q, a, b] = v
+            dFU[qf, a, b] = -v
+        for b in range(5):
+            v = h[a, 6 + b]
+            dFE[q, a, b] = v
+            dFE[qf, a, b] = -v
+    for a in range(3, 6):
+        for b in range(3):
+            v = h[a, b]
+            dFU[q, a, b] = v
+            dFU[qf, a, b] = -v
+        for b in range(3, 6):
+            v = h[a, b]
+            dFU[q, a, b] = v
+            dFU[qf, a, b] = v
+        for b in range(5):
+            v = h[a, 6 + b]
+            dFE[q, a, b] = v
+            dFE[qf, a, b] = v
+    for a in range(5):
+        for b in range(3):
+            v = h[6 + a, b]
+            dSU[q, a, b] = v
+            dSU[qf, a, b] = -v
+        for b in range(3, 6):
+            v = h[6 + a, b]
+            dSU[q, a, b] = v
+            dSU[qf, a, b] = v
+        for b in range(5):
+            v = h[6 + a, 6 + b]
+            dSE[q, a, b] = v
+            dSE[qf, a, b] = v
+
+
+@njit(cache=True, inline="always")  # in the per-pair loops
+def _add_diagonal_parts(h0, A, a, b):
+    """A[a] += h0 and A[b] += h0 with its entries odd in d negated, in loops
+    over the parts of one parity each (no branch per entry)."""
+    for u in range(3):
+        for v in range(3):
+            w = h0[u, v]
+            A[a, u, v] += w
+            A[b, u, v] += w
+        for v in range(3, 11):
+            w = h0[u, v]
+            A[a, u, v] += w
+            A[b, u, v] += -w
+    for u in range(3, 11):
+        for v in range(3):
+            w = h0[u, v]
+            A[a, u, v] += w
+            A[b, u, v] += -w
+        for v in range(3, 11):
+            w = h0[u, v]
+            A[a, u, v] += w
+            A[b, u, v] += w
 
 
 @njit(cache=True, inline="always")  # in the per-pair loops
@@ -170,20 +223,20 @@ def _fill_owned(
     sc = np.empty(22)
     h = np.empty((2, 11, 11))
     du = np.empty(3)
+    w22 = np.empty(22)
+    bd = np.empty((5, 3))
+    pdd = np.empty(5)
+    ed = np.empty((3, 3))
+    hY = np.empty((5, 3))
+    bb = np.empty((5, 5))
     A[:] = 0.0
     for p in range(p0, p1):
         _pair_half(
             p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs,
-            coef_rinf, B, sc, h, du,
+            coef_rinf, B, sc, h, du, w22, bd, pdd, ed, hY, bb,
         )  # fmt: skip
-        _set_half(h[1], pos_ij[p], False, dFU, dFE, dSU, dSE)
-        _set_half(h[1], pos_ji[p], True, dFU, dFE, dSU, dSE)
-        a, b = i[p], j[p]
-        for u in range(11):
-            for v in range(11):
-                w = h[0, u, v]
-                A[a, u, v] += w
-                A[b, u, v] += -w if (u < 3) != (v < 3) else w
+        _set_half_both(h[1], pos_ij[p], pos_ji[p], dFU, dFE, dSU, dSE)
+        _add_diagonal_parts(h[0], A, i[p], j[p])
 
 
 @njit(cache=True, inline="always")  # in the fills below
@@ -266,6 +319,25 @@ def _bsr_apply(indptr, indices, data, x, out):
                 for b in range(C):
                     acc += data[q, a, b] * x[jb * C + b]
                 out[ib * R + a] += acc
+
+
+@njit(cache=True)
+def _bsr_matvec(indptr, indices, data, x, out):
+    """out = A x for a BSR matrix, each entry summed from zero block by block
+    and column by column: the order of scipy's ``bsr_matvec``, so the product
+    is bitwise scipy's (``tests/test_nearfield.py``), without the Python of
+    scipy's ``@`` (its checks cost more than the product at N = 128)."""
+    nrow = indptr.shape[0] - 1
+    R = data.shape[1]
+    C = data.shape[2]
+    for ib in range(nrow):
+        for a in range(R):
+            acc = 0.0
+            for q in range(indptr[ib], indptr[ib + 1]):
+                c = C * indices[q]
+                for b in range(C):
+                    acc += data[q, a, b] * x[c + b]
+            out[ib * R + a] = acc
 
 
 @njit(cache=True, parallel=True)
@@ -406,8 +478,44 @@ class NearField:
         else:
             self.pairs = self.box.pairs(x, self.r_lub)
         self.min_distance = float(self.pairs.r.min()) if len(self.pairs) else np.inf
-        self.R_FU, self.R_FE, self.R_SU, self.R_SE = self._assemble(None, reuse=True)
+        self._blocks = self._assemble(None, reuse=True)
+        self._matrices = None
         return self
+
+    def _scipy(self):
+        if self._matrices is None:
+            self._matrices = self._bsr(*self._blocks)
+        return self._matrices
+
+    # the four blocks as scipy BSR matrices, made when first asked for (the
+    # solve itself uses the numba products below)
+    @property
+    def R_FU(self) -> sp.bsr_matrix:
+        return self._scipy()[0]
+
+    @property
+    def R_FE(self) -> sp.bsr_matrix:
+        return self._scipy()[1]
+
+    @property
+    def R_SU(self) -> sp.bsr_matrix:
+        return self._scipy()[2]
+
+    @property
+    def R_SE(self) -> sp.bsr_matrix:
+        return self._scipy()[3]
+
+    def _bsr(self, indptr, indices, dFU, dFE, dSU, dSE):
+        n = self.n
+        if indices.shape[0] < 2**31 - 1:
+            # scipy keeps int32 indices when they fit; handing it int32 spares the
+            # check and the copy of each of the four constructors
+            indptr, indices = indptr.astype(np.int32), indices.astype(np.int32)
+
+        def bsr(data, R, C):
+            return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C), copy=False)
+
+        return bsr(dFU, 6, 6), bsr(dFE, 6, 5), bsr(dSU, 5, 6), bsr(dSE, 5, 5)
 
     def _buffers(self, nb, reuse, zero=True):
         shapes = ((6, 6), (6, 5), (5, 6), (5, 5))
@@ -457,34 +565,52 @@ class NearField:
                 dFU, dFE, dSU, dSE,
             )  # fmt: skip
 
-        if indices.shape[0] < 2**31 - 1:
-            # scipy keeps int32 indices when they fit; handing it int32 spares the
-            # check and the copy of each of the four constructors (half their time
-            # at N = 128, where they were 3 % of a run's step)
-            indptr, indices = indptr.astype(np.int32), indices.astype(np.int32)
+        return indptr, indices, dFU, dFE, dSU, dSE
 
-        def bsr(data, R, C):
-            return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C), copy=False)
-
-        return bsr(dFU, 6, 6), bsr(dFE, 6, 5), bsr(dSU, 5, 6), bsr(dSE, 5, 5)
+    def _product(self, k, x, rows):
+        indptr, indices = self._blocks[:2]
+        out = np.empty(rows * self.n)
+        x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
+        _bsr_matvec(indptr, indices, self._blocks[2 + k], x, out)
+        return out
 
     def apply_FU(self, V) -> np.ndarray:
         """R_FU V for V (6N,): on numba's threads from N = PARALLEL_THRESHOLD
         (``bench/bench_nearfield.py --threads 2``, φ = 0.4: 16.6 → 8.0 ms at
         N = 16384 against scipy's serial product, 1.46 → 0.86 ms at 4096,
-        0.40 → 0.31 ms at 1024), else scipy's."""
-        m = self.R_FU
+        0.40 → 0.31 ms at 1024), else serial, bitwise scipy's product."""
         if numba.get_num_threads() > 1 and self.n >= PARALLEL_THRESHOLD:
+            indptr, indices, data = self._blocks[0], self._blocks[1], self._blocks[2]
             out = np.empty(6 * self.n)
             x = np.ascontiguousarray(V, dtype=np.float64).reshape(-1)
-            _bsr6_apply_parallel(m.indptr, m.indices, m.data, x, out)
+            _bsr6_apply_parallel(indptr, indices, data, x, out)
             return out
-        return m @ np.asarray(V, dtype=np.float64).reshape(-1)
+        return self._product(0, V, 6)
+
+    def apply_FE(self, E) -> np.ndarray:
+        """R_FE E for E (5N,), bitwise scipy's product (6N,)."""
+        return self._product(1, E, 6)
+
+    def apply_SU(self, V) -> np.ndarray:
+        """R_SU V for V (6N,), bitwise scipy's product (5N,)."""
+        return self._product(2, V, 5)
+
+    def apply_SE(self, E) -> np.ndarray:
+        """R_SE E for E (5N,), bitwise scipy's product (5N,)."""
+        return self._product(3, E, 5)
 
     def close_R_FU(self, r_cut: float = R_PRECOND) -> sp.bsr_matrix:
         """R_FU (6N × 6N) of the pairs closer than ``r_cut`` only (FSD preconditioner)."""
+        indptr, indices, data = self.close_FU_blocks(r_cut)
+        if indices.shape[0] < 2**31 - 1:
+            indptr, indices = indptr.astype(np.int32), indices.astype(np.int32)
+        n6 = 6 * self.n
+        return sp.bsr_matrix((data, indices, indptr), shape=(n6, n6), copy=False)
+
+    def close_FU_blocks(self, r_cut: float = R_PRECOND):
+        """``close_R_FU`` as BSR arrays (indptr, indices, data (nb, 6, 6)), int64."""
         mask = self.pairs.r < float(r_cut)
-        return self._assemble(mask)[0]
+        return self._assemble(mask)[:3]
 
     def apply(self, V, E):
         """(−F^H, −S^H) = R_lub · (V, E): V (N, 6) or (6N,), E (N, 5) or (5N,) → ((N, 6), (N, 5))."""

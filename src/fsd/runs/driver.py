@@ -114,6 +114,7 @@ from ..dynamics.integrators import (
 )
 from ..dynamics.kinematics import imposed_flow
 from ..model.reuse import PreconditionerReuse, extrapolate, extrapolation_gain
+from ..model.saddle import one_blas_thread
 from ..model.solve import SolverError, check_model, rebuild_preconditioner, solve
 from ..operators.farfield import far_cutoff
 from ..operators.resistance import R_LUB
@@ -974,7 +975,9 @@ class _Runner:
             n_seg = 0
             self.sim = Simulation(self.cfg, box, self.threads)
             self._save_checkpoint(state, n_seg)
-        with self.stop:
+        # the whole loop on one BLAS thread (the solves ask for it anyway, and
+        # threadpoolctl's limit costs ~0.1 ms each time it is entered)
+        with self.stop, one_blas_thread():
             if not complete:
                 n_seg = self._loop(state, n_seg, self.cfg.n_steps)
                 failure = self.failure
