@@ -95,9 +95,10 @@ def test_permuted_lower_triangle_is_scipys_entry_for_entry(rng):
 
     A = random_spd(150, 0.03, rng).tocsr()
     A.data[::7] = 0.0  # explicit zeros off the diagonal stay in the pattern
-    A.setdiag(A.diagonal() + 1.0)
+    A.setdiag(A.diagonal() + 10.0)  # IC(0) without a shift
     A.sort_indices()
     ic = IncompleteCholesky(A)
+    assert ic.shift == 0.0
     perm = reverse_cuthill_mckee(A, symmetric_mode=True).astype(np.int64)
     low = sp.tril(A[perm][:, perm], format="csr")
     low.sort_indices()
