@@ -249,3 +249,66 @@ def test_claims_judge_the_seeds_of_a_point_together():
     assert not data.is_settled(names[:2])  # two seeds: each must be settled
     bad = runs.assign(transient_over=[True, False, True, True])
     assert not ClaimData({}, bad).is_settled(names)
+
+
+def _samples(seed, extra, t, rng):
+    """A samples table of one seed: white noise around 1 plus ``extra(t)`` on every series."""
+    base = dict(N=128, phi=0.4, B1=0.0, B2=0.2, shear_rate=0.015, tau_r=np.inf, model="fsd")
+    cols = {c: 1.0 + 0.05 * rng.standard_normal(t.size) + extra for c in tables.ENSEMBLE_SERIES}
+    return pd.DataFrame({"time": t, **cols}).assign(**base, seed=seed, status="complete")
+
+
+def test_the_seed_average_judges_the_transient_of_a_point(rng):
+    """Two seeds whose slow excursions look like transients (MSER ends at its cap)
+    but cancel in the seed average: the point is at steady state.  A transient
+    that every seed shares is not averaged away, and unsettles the point even
+    though no single run is judged by it."""
+    from fsd.analysis.steady import ensemble_transient, mser_truncation
+
+    t = np.arange(0.0, 400.0, 0.5)
+    slow = 0.3 * (1.0 - t / 400.0)  # a drift across the whole run
+    for sign in (1, -1):  # each excursion alone is a transient to the cap
+        assert not mser_truncation(1.0 + sign * slow + 0.05 * rng.standard_normal(t.size))[1]
+    cancel = [_samples(1, slow, t, rng), _samples(2, -slow, t, rng)]
+    cancel += [_samples(k, 0.0, t, rng) for k in (3, 4)]
+    state = ensemble_transient(t, *(d[list(tables.ENSEMBLE_SERIES)].to_numpy() for d in cancel))
+    assert state.transient_over and state.t0 < 50.0
+    shared = [_samples(k, slow, t, rng) for k in (1, 2, 3, 4)]
+    assert not ensemble_transient(t, *(d["Sigma_xy"].to_numpy() for d in shared)).transient_over
+
+    def wide(own_over, own_t0):
+        keys = dict(N=128, phi=0.4, B1=0.0, B2=0.2, shear_rate=0.015, tau_r=np.inf, model="fsd")
+        return pd.DataFrame(
+            [
+                keys | dict(kind="shaker", seed=k + 1, settled=o, transient_over=o, t0=t0,
+                            window=400.0 - t0, tau_int=10.0, pxpy=0.0, pxpy_err=0.01)
+                for k, (o, t0) in enumerate(zip(own_over, own_t0))
+            ]
+        )  # fmt: skip
+
+    capped = wide([False, False, True, True], [200.0, 200.0, 5.0, 5.0])
+    # without the ensemble columns: the capped seeds unsettle the point
+    assert not tables.average_seeds(capped)["settled"].iloc[0]
+    ok = tables.add_ensemble_transients(capped, pd.concat(cancel))
+    assert ok["ensemble_over"].tolist() == [True] * 4
+    assert tables.average_seeds(ok)["settled"].iloc[0]
+    bad = tables.add_ensemble_transients(wide([True] * 4, [5.0] * 4), pd.concat(shared))
+    assert not tables.average_seeds(bad)["settled"].iloc[0]
+    # a capped seed whose window starts before the average has settled is not over
+    early = ok.assign(t0=[2.0, 200.0, 5.0, 5.0], ensemble_t0=20.0)
+    assert not tables.average_seeds(early)["settled"].iloc[0]
+    # fewer than ENSEMBLE_SEEDS seeds: no ensemble columns, every seed must settle
+    two = tables.add_ensemble_transients(capped.iloc[:2], pd.concat(cancel[:2]))
+    assert two["ensemble_over"].isna().all()
+    # the merged table written and read back (text, NaN) gives the same verdicts
+    from fsd.analysis.claims import ClaimData
+
+    long = ok.melt(
+        id_vars=["N", "phi", "B1", "B2", "shear_rate", "tau_r", "model", "seed",
+                 "t0", "window", "tau_int", "settled", "transient_over"],
+        value_vars=["pxpy"], var_name="quantity",
+    ).assign(n_eff=30.0)  # fmt: skip
+    data = ClaimData({"fig_pxpy": {"scalars": ok.astype(str)}}, long)
+    assert data.is_settled(sorted(data.settled))
+    data = ClaimData({"fig_pxpy": {"scalars": capped}}, long)
+    assert not data.is_settled(sorted(data.settled))

@@ -48,6 +48,7 @@ rule merge_scalars:
     """One row per run, with the rest-state normalisations (Phi_0, Pi_0; Pe from the D0 table)."""
     input:
         tables=lambda wc: fig_tables(wc.fig, "scalars", "results/tables/runs/{run}/scalars.csv"),
+        samples=lambda wc: fig_tables(wc.fig, "scalars", "results/tables/runs/{run}/samples.csv"),
         d0=lambda wc: d0_table_path(wc.fig),
     output:
         "results/tables/{fig}/scalars.csv",
@@ -57,7 +58,13 @@ rule merge_scalars:
     run:
         from fsd.analysis.figures.data import merge_scalars
 
-        merge_scalars(list(input.tables), output[0], log=log[0], d0=input.d0 or None)
+        merge_scalars(
+            list(input.tables),
+            output[0],
+            log=log[0],
+            d0=input.d0 or None,
+            samples=list(input.samples),
+        )
 
 
 rule merge_long:

@@ -199,6 +199,8 @@ class ClaimData:
             }
         else:
             self.n_eff, self.settled, self.t0, self.steady = {}, {}, {}, {}
+        #: run → (ensemble_t0, ensemble_over) of its point's seed average, where known
+        self.ensemble: dict[str, tuple] = {}
         for fig, kinds in tables.items():
             self.tables[fig] = {}
             dropped = set()
@@ -217,6 +219,9 @@ class ClaimData:
                 if "t0" in df.columns:
                     for run, t in zip(df["_run"], df["t0"]):
                         self.t0.setdefault(run, float(t))
+                if {"ensemble_t0", "ensemble_over"} <= set(df.columns):
+                    for run, t, o in zip(df["_run"], df["ensemble_t0"], df["ensemble_over"]):
+                        self.ensemble.setdefault(run, (t, o))
                 self.tables[fig][kind] = df.reset_index(drop=True)
             self.failed[fig] = len(dropped)
         self.snaps = list(snaps)
@@ -235,7 +240,9 @@ class ClaimData:
 
     def is_settled(self, runs) -> bool:
         """Whether the points behind ``runs`` are at steady state: the seeds of one
-        point judged together (:func:`fsd.analysis.steady.ensemble_settled`)."""
+        point judged together (:func:`fsd.analysis.steady.ensemble_settled`),
+        by their seed average's transient where the figure tables carry it
+        (:func:`fsd.analysis.tables.add_ensemble_transients`)."""
         points: dict[str, list[str]] = {}
         for r in runs:
             points.setdefault(re.sub(r"_s\d+$", "", r), []).append(r)
@@ -252,6 +259,9 @@ class ClaimData:
                 if have and all(r in self.steady["window"] for r in known)
                 else [None, None, None]
             )
+            ens = [self.ensemble[r] for r in known if r in self.ensemble]
+            if extra[0] is not None and ens and all(r in self.t0 for r in known):
+                extra += [[self.t0[r] for r in known], *ens[0]]
             if not ensemble_settled([self.settled[r] for r in known], *extra):
                 return False
         return True

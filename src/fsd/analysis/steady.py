@@ -37,6 +37,7 @@ __all__ = [
     "block_average",
     "integrated_autocorrelation_time",
     "ensemble_settled",
+    "ensemble_transient",
     "ENSEMBLE_SEEDS",
     "steady_start",
     "steady_mask",
@@ -283,7 +284,35 @@ def steady_start(times, *series, batch: int = 5, min_taus: float = MIN_WINDOW_TA
 ENSEMBLE_SEEDS = 3
 
 
-def ensemble_settled(settled, transient_over=None, window=None, tau_int=None) -> bool:
+def ensemble_transient(times, *seeds, batch: int = 5) -> SteadyState:
+    """Steady start of the seed average of one point's series (:func:`steady_start`).
+
+    ``seeds``: one array per independent run, ``(len(times),)`` or
+    ``(len(times), k)`` for ``k`` series, all on ``times``.  The runs start
+    from independent draws of the same initial state, so the transient is a
+    property of their ensemble; its average has the single runs' noise
+    divided by √n, and MSER on it does not mistake a slow fluctuation of one
+    run (⟨p_x p_y⟩ with a memory of ~100) for a transient.  Only ``t0`` and
+    ``transient_over`` of the result are about the ensemble's transient.
+    """
+    if not seeds:
+        raise ValueError("ensemble_transient: give at least one run")
+    times = np.asarray(times, dtype=np.float64).ravel()
+    stack = [np.asarray(s, dtype=np.float64).reshape(times.size, -1) for s in seeds]
+    if len({s.shape for s in stack}) != 1:
+        raise ValueError("ensemble_transient: every run must have the same series on times")
+    return steady_start(times, np.mean(stack, axis=0), batch=batch)
+
+
+def ensemble_settled(
+    settled,
+    transient_over=None,
+    window=None,
+    tau_int=None,
+    t0=None,
+    ensemble_t0=None,
+    ensemble_over=None,
+) -> bool:
     """Whether a point of several independent runs (seeds) is at steady state.
 
     With fewer than :data:`ENSEMBLE_SEEDS` runs, or without the per-run
@@ -295,6 +324,14 @@ def ensemble_settled(settled, transient_over=None, window=None, tau_int=None) ->
     ~100 in a window of ~300) is a drift within each run and noise across
     independent runs, which the across-seed error of the point's mean
     carries (:func:`fsd.analysis.tables.average_seeds`).
+
+    With the steady start of the seed average (:func:`ensemble_transient`:
+    ``ensemble_t0``, ``ensemble_over``) and each run's window start ``t0``,
+    the ensemble judges the transient instead: the point is not settled if
+    the average's transient has not ended, and a run whose own MSER search
+    ended at its cap counts as over when its window starts at or after the
+    average's ``ensemble_t0`` (its window then holds no transient of the
+    ensemble).  The window-length condition still holds for every run.
     """
 
     def truth(v):  # a bool, possibly read back from CSV as text; None for a missing value
@@ -311,6 +348,12 @@ def ensemble_settled(settled, transient_over=None, window=None, tau_int=None) ->
     over = np.array(over, dtype=bool)
     window = np.asarray(window, dtype=np.float64)
     tau = np.asarray(tau_int, dtype=np.float64)
+    ens = truth(ensemble_over)
+    if ens is not None and t0 is not None and ensemble_t0 is not None:
+        if not ens:
+            return False  # the seed average itself has not settled
+        start = np.asarray(t0, dtype=np.float64)
+        over = over | (start >= float(ensemble_t0))
     return bool(np.all(over & (window >= MIN_WINDOW_TAUS * tau)))
 
 

@@ -29,7 +29,7 @@ from .d0 import lookup_d0
 from .dynamics import diffusivities
 from .orientation import orientation_distribution, orientation_observables
 from .rheology import dissipation_series, rest_dissipation, stress_observables
-from .steady import MIN_WINDOW_TAUS, ensemble_settled
+from .steady import ENSEMBLE_SEEDS, MIN_WINDOW_TAUS, ensemble_settled, ensemble_transient
 from .structure import structure_observables
 from .theory import abp_swim_diffusivity, peclet_prime
 
@@ -44,6 +44,7 @@ __all__ = [
     "merge_tables",
     "wide_table",
     "add_rest_normalisation",
+    "add_ensemble_transients",
     "average_seeds",
 ]
 
@@ -348,6 +349,67 @@ def add_rest_normalisation(
     return merged
 
 
+#: The bulk series of the samples table whose seed average judges a point's
+#: transient (:func:`add_ensemble_transients`): those of
+#: :func:`._common.run_steady_state` that the table holds (tr Σ_p is not in it).
+ENSEMBLE_SERIES = ("Sigma_xy", "Phi_int", "Phi_ext")
+
+
+def add_ensemble_transients(wide: pd.DataFrame, samples: pd.DataFrame) -> pd.DataFrame:
+    """``wide`` with ``ensemble_t0`` and ``ensemble_over`` for points of several seeds.
+
+    ``samples``: the merged samples tables (:func:`reduce_series`) of the same
+    runs.  For each point with at least :data:`.steady.ENSEMBLE_SEEDS`
+    complete seeds, :func:`.steady.ensemble_transient` of the seeds'
+    :data:`ENSEMBLE_SERIES` (cut to the shortest run) gives where the
+    transient of their average ends, and whether it ended; every row of the
+    point carries it.  Other rows get NaN (:func:`average_seeds` then needs
+    every seed settled).
+    """
+    out = wide.copy()
+    out["ensemble_t0"] = np.nan
+    out["ensemble_over"] = np.nan
+    out["ensemble_over"] = out["ensemble_over"].astype(object)
+    if not len(wide) or samples is None or not len(samples) or "seed" not in wide.columns:
+        return out
+    samples = _with_status(samples)
+    cols = [c for c in ENSEMBLE_SERIES if c in samples.columns]
+    keys = [k for k in RUN_KEYS if k != "seed" and k in wide.columns and k in samples.columns]
+    if not cols or not keys:
+        return out
+    done = samples[samples["status"] == "complete"]
+    series = {
+        _key(k): g.sort_values("time")
+        for k, g in done.groupby(keys + ["seed"], dropna=False, sort=False)
+    }
+    for point, g in out.groupby(keys, dropna=False, sort=False):
+        point = point if isinstance(point, tuple) else (point,)
+        runs = [series.get(_key((*point, s))) for s in g["seed"]]
+        runs = [r for r in runs if r is not None and len(r) > 1]
+        if len(runs) < ENSEMBLE_SEEDS:
+            continue
+        n = min(len(r) for r in runs)
+        times = runs[0]["time"].to_numpy(dtype=float)[:n]
+        if any(not np.allclose(r["time"].to_numpy(dtype=float)[:n], times) for r in runs):
+            continue  # seeds sampled on different times: no common average
+        state = ensemble_transient(times, *(r[cols].to_numpy(dtype=float)[:n] for r in runs))
+        out.loc[g.index, "ensemble_t0"] = state.t0
+        out.loc[g.index, "ensemble_over"] = bool(state.transient_over)
+    return out
+
+
+def _key(values) -> tuple:
+    """A hashable key of run parameters in which 1, 1.0 and "1.0" are alike."""
+
+    def one(v):
+        try:
+            return repr(float(v))
+        except (TypeError, ValueError):
+            return str(v)
+
+    return tuple(one(v) for v in values)
+
+
 def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
     """One row per parameter point: the runs that differ only in ``seed`` averaged.
 
@@ -358,7 +420,9 @@ def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
     sqrt(Σ σ²)/n.  ``settled`` holds if every seed settled or, from
     :data:`fsd.analysis.steady.ENSEMBLE_SEEDS` seeds on, if every seed's
     transient ended in a long enough window (:func:`.steady.ensemble_settled`:
-    the drift of one window is then noise across the seeds).  With one
+    the drift of one window is then noise across the seeds); with the
+    columns of :func:`add_ensemble_transients`, the seed average's transient
+    is the one that must have ended.  With one
     seed the row is unchanged.  A column ``seeds`` gives
     the number of runs averaged; ``seed`` is the smallest of them.
 
@@ -392,6 +456,9 @@ def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
                 g["transient_over"].to_numpy(dtype=object) if "transient_over" in g else None,
                 g["window"].to_numpy(dtype=float) if "window" in g else None,
                 g["tau_int"].to_numpy(dtype=float) if "tau_int" in g else None,
+                g["t0"].to_numpy(dtype=float) if "t0" in g else None,
+                g["ensemble_t0"].iloc[0] if "ensemble_t0" in g else None,
+                g["ensemble_over"].iloc[0] if "ensemble_over" in g else None,
             )
         if len(g) > 1:
             for q in quantities:

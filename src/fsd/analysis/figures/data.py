@@ -70,17 +70,22 @@ def _log(path, text):
         Path(path).write_text(text + "\n")
 
 
-def merge_scalars(paths, out, log=None, d0=None) -> pd.DataFrame:
+def merge_scalars(paths, out, log=None, d0=None, samples=()) -> pd.DataFrame:
     """One row per run (:func:`wide_table`) with rest normalisations (:func:`add_rest_normalisation`).
 
     ``d0``: path of a D0 table (:func:`merge_d0`, or the packaged one) for the
-    shakers' Pe.  Every row has the run's ``status`` ("complete" or "failed")
-    and ``status_reason``.
+    shakers' Pe.  ``samples``: the same runs' samples tables, from which
+    points of several seeds get the steady start of their seed average
+    (:func:`fsd.analysis.tables.add_ensemble_transients`).  Every row has the
+    run's ``status`` ("complete" or "failed") and ``status_reason``.
     """
     paths = list(paths)
     merged = T.merge_tables(paths)
     table = pd.read_csv(d0) if d0 is not None else None
     wide = T.add_rest_normalisation(T.wide_table(merged), table) if len(merged) else pd.DataFrame()
+    samples = list(samples or ())
+    if len(wide) and samples:
+        wide = T.add_ensemble_transients(wide, T.merge_tables(samples))
     T.write_table(wide, out)
     failed = int((wide["status"] != "complete").sum()) if len(wide) else 0
     _log(log, f"merged {len(paths)} scalar tables into {len(wide)} rows ({failed} failed): {out}")
