@@ -29,8 +29,13 @@
 # 0.005 at n = 24.
 # Pe: the packaged D0 table (src/fsd/data/d0/), like config/config.yaml.
 # Cost: see `snakemake cost` (5.8 CPU hours by the table of 2026-12-20; the
-# runs took 424-429 CPU s each; 11 by the table of 2026-12-17; days of a 2-core machine in
+# runs took 353-429 CPU s each; 11 by the table of 2026-12-17; days of a 2-core machine in
 # parts: the jobs resume from their checkpoints).
+# Result (2026-12-20, all 24 seeds, archive/decider/, README): pushers
+# -0.0213 +- 0.0029 (z = 7.4), pullers +0.0136 +- 0.0032 (z = 4.2), both
+# reproduced and at steady state as ensembles; the spread per seed was
+# 0.014-0.016, above the 0.009-0.013 of seeds 1-4, so pullers end just short
+# of +-0.003 (about 27 seeds would reach it).
 description: "decider: pullers against pushers at phi = 0.4, Pe ~ 3, N = 128, 24 seeds of t = 400"
 figures: [fig_pxpy]
 reduce: {groups: 8}
