@@ -312,3 +312,34 @@ def test_the_seed_average_judges_the_transient_of_a_point(rng):
     assert data.is_settled(sorted(data.settled))
     data = ClaimData({"fig_pxpy": {"scalars": capped}}, long)
     assert not data.is_settled(sorted(data.settled))
+
+
+def test_merge_scalars_reads_the_samples_of_points_of_several_seeds(rng, tmp_path):
+    """merge_scalars: a point of three seeds gets the ensemble columns from its
+    samples tables, a point of one seed does not (and its table is not needed)."""
+    from fsd.analysis.figures.data import merge_scalars
+
+    scalars, samples = [], []
+    for gd, seeds in ((0.1, (1, 2, 3)), (0.4, (1,))):
+        for s in seeds:
+            ds = _run(rng, gd, 0.02, 0.5, 1.0, seed=s)
+            sc = tables.write_table(
+                tables.reduce_scalars(ds, dynamics=False), tmp_path / f"{gd}_{s}.csv"
+            )
+            sa = tmp_path / f"{gd}_{s}_samples.csv"
+            if seeds != (1,):  # the single seed's samples table is never read
+                tables.write_table(tables.reduce_series(ds)["samples"], sa)
+            scalars.append(sc)
+            samples.append(sa)
+    wide = merge_scalars(scalars, tmp_path / "merged.csv", samples=samples)
+    three = wide[wide["shear_rate"] == 0.1]
+    assert len(three) == 3 and three["ensemble_over"].tolist() == [True] * 3
+    assert np.isfinite(three["ensemble_t0"]).all()
+    assert wide.loc[wide["shear_rate"] == 0.4, "ensemble_over"].isna().all()
+    back = tables.read_table(tmp_path / "merged.csv")
+    assert (
+        tables.average_seeds(back)["settled"].tolist()
+        == tables.average_seeds(wide)["settled"].tolist()
+    )
+    with pytest.raises(ValueError, match="one samples table per scalar table"):
+        merge_scalars(scalars, tmp_path / "bad.csv", samples=samples[:2])

@@ -85,11 +85,35 @@ def merge_scalars(paths, out, log=None, d0=None, samples=()) -> pd.DataFrame:
     wide = T.add_rest_normalisation(T.wide_table(merged), table) if len(merged) else pd.DataFrame()
     samples = list(samples or ())
     if len(wide) and samples:
-        wide = T.add_ensemble_transients(wide, T.merge_tables(samples))
+        wide = T.add_ensemble_transients(wide, _ensemble_samples(paths, samples))
     T.write_table(wide, out)
     failed = int((wide["status"] != "complete").sum()) if len(wide) else 0
     _log(log, f"merged {len(paths)} scalar tables into {len(wide)} rows ({failed} failed): {out}")
     return wide
+
+
+def _ensemble_samples(scalars, samples) -> pd.DataFrame:
+    """The samples tables (``samples[i]`` of the run of ``scalars[i]``) of the runs
+    whose point has at least ENSEMBLE_SEEDS seeds, with only the columns
+    :func:`fsd.analysis.tables.add_ensemble_transients` reads."""
+    from ..steady import ENSEMBLE_SEEDS
+
+    if len(scalars) != len(samples):
+        raise ValueError("merge_scalars: give one samples table per scalar table")
+    keys = [k for k in T.RUN_KEYS if k != "seed"]
+    point = {}
+    for sc, sa in zip(scalars, samples):
+        row = pd.read_csv(sc, nrows=1)
+        k = tuple(str(row[c].iloc[0]) if c in row else "" for c in keys)
+        point.setdefault(k, []).append(sa)
+    wanted = {"time", "seed", "status", *T.RUN_KEYS, *T.ENSEMBLE_SERIES}
+    frames = [
+        pd.read_csv(p, usecols=lambda c: c in wanted)
+        for group in point.values()
+        if len(group) >= ENSEMBLE_SEEDS
+        for p in group
+    ]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 
 def reduce_run_d0(trajectory, row_out, curves_out, *, groups: int = 8) -> dict:
