@@ -15,6 +15,11 @@
 # [tau_p, 2 tau_p] needs a steady window of 4 tau_p ~ 600 after a transient of
 # ~100: t_end = 160 tau_a = 800 for |B2| = 0.2.  phi = 0.1 may need longer; its
 # row says so (column note) if it does.
+# Measured (2026-12-20, all nine runs, 1.68 CPU hours, archive/d0*/): resolved
+# at phi = 0.2 (pullers), 0.3, 0.4 and for the tau_a check (ratio 1.021 +-
+# 0.086); not at phi = 0.1 (tau_p = 228-282, fit window under a factor 2:
+# t_end ~ 1500 needed) nor for pushers at 0.2 (MSD slopes of the halves
+# differ); rows and notes in src/fsd/data/d0/README.md.
 # B2 = 0.1 at phi = 0.4 checks the tau_a scaling D0 ~ |B2| that the paper
 # config's B2 = +-0.05, +-0.1 rely on (fsd.analysis.d0.tau_a_scaling): t_end
 # = 160 tau_a = 1600.
