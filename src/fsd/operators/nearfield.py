@@ -303,22 +303,12 @@ def _diagonal_slots(indptr, indices):
     return out
 
 
-@njit(cache=True)
-def _bsr_apply(indptr, indices, data, x, out):
-    """out = A x for a BSR matrix with (R, C) blocks (matrix-free reference)."""
-    nrow = indptr.shape[0] - 1
-    R = data.shape[1]
-    C = data.shape[2]
-    for ib in range(nrow):
-        for a in range(R):
-            out[ib * R + a] = 0.0
-        for q in range(indptr[ib], indptr[ib + 1]):
-            jb = indices[q]
-            for a in range(R):
-                acc = 0.0
-                for b in range(C):
-                    acc += data[q, a, b] * x[jb * C + b]
-                out[ib * R + a] += acc
+def _scipy_index(indptr, indices):
+    """BSR index arrays as int32 when they fit: scipy keeps int32 indices then,
+    and handing it int32 spares the check and the copy of each constructor."""
+    if indices.shape[0] < 2**31 - 1:
+        return indptr.astype(np.int32), indices.astype(np.int32)
+    return indptr, indices
 
 
 @njit(cache=True)
@@ -507,10 +497,7 @@ class NearField:
 
     def _bsr(self, indptr, indices, dFU, dFE, dSU, dSE):
         n = self.n
-        if indices.shape[0] < 2**31 - 1:
-            # scipy keeps int32 indices when they fit; handing it int32 spares the
-            # check and the copy of each of the four constructors
-            indptr, indices = indptr.astype(np.int32), indices.astype(np.int32)
+        indptr, indices = _scipy_index(indptr, indices)
 
         def bsr(data, R, C):
             return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C), copy=False)
@@ -602,8 +589,7 @@ class NearField:
     def close_R_FU(self, r_cut: float = R_PRECOND) -> sp.bsr_matrix:
         """R_FU (6N × 6N) of the pairs closer than ``r_cut`` only (FSD preconditioner)."""
         indptr, indices, data = self.close_FU_blocks(r_cut)
-        if indices.shape[0] < 2**31 - 1:
-            indptr, indices = indptr.astype(np.int32), indices.astype(np.int32)
+        indptr, indices = _scipy_index(indptr, indices)
         n6 = 6 * self.n
         return sp.bsr_matrix((data, indices, indptr), shape=(n6, n6), copy=False)
 
@@ -621,24 +607,11 @@ class NearField:
         return F.reshape(self.n, 6), S.reshape(self.n, 5)
 
     def apply_matrix_free(self, V, E):
-        """Same as ``apply`` with the numba block product (benchmark reference)."""
-        V = np.ascontiguousarray(np.asarray(V, dtype=np.float64).reshape(-1))
-        E = np.ascontiguousarray(np.asarray(E, dtype=np.float64).reshape(-1))
-        out6 = np.empty(6 * self.n)
-        out5 = np.empty(5 * self.n)
-        tmp6 = np.empty(6 * self.n)
-        tmp5 = np.empty(5 * self.n)
-        m = self.R_FU
-        _bsr_apply(m.indptr, m.indices, m.data, V, out6)
-        m = self.R_FE
-        _bsr_apply(m.indptr, m.indices, m.data, E, tmp6)
-        out6 += tmp6
-        m = self.R_SU
-        _bsr_apply(m.indptr, m.indices, m.data, V, out5)
-        m = self.R_SE
-        _bsr_apply(m.indptr, m.indices, m.data, E, tmp5)
-        out5 += tmp5
-        return out6.reshape(self.n, 6), out5.reshape(self.n, 5)
+        """Same as ``apply`` with the numba block products the solve uses
+        (``apply_FU`` … ``apply_SE``), without scipy's matrices."""
+        F = self.apply_FU(V) + self.apply_FE(E)
+        S = self.apply_SU(V) + self.apply_SE(E)
+        return F.reshape(self.n, 6), S.reshape(self.n, 5)
 
     def dense(self) -> np.ndarray:
         """The full (11N × 11N) matrix in per-particle order [U, Ω, E] (small N only)."""
