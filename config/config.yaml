@@ -217,7 +217,7 @@ scenes:
     shear_rate: [0]
     seeds: [1]
     dt: 0.025
-    t_end: {min: 200, tau_a: 160, max: 2000}  # 800 at |B2| = 0.2 (header)
+    t_end: {min: 200, tau_a: 160, tau_a_phi: 30, max: 2000}  # 800 at |B2| = 0.2; 1500 at phi = 0.1 (header)
     output: {frame_every: 40, series_every: 4, checkpoint_every: 400}
     resources: {mem_mb: 1000}
   d0_scaling:

@@ -198,6 +198,7 @@ def test_lint_is_clean(wf):
         (("scenes", "shakers", "t_end"), {"min": 1, "strian": 5, "max": 9}, "t_end.strian"),
         (("scenes", "shakers", "t_end"), {"min": 10, "max": 5}, "scenes.shakers.t_end.max"),
         (("scenes", "abps", "t_end"), {"min": 1, "tau_r": -2, "max": 9}, "scenes.abps.t_end.tau_r"),
+        (("scenes", "shakers", "t_end"), {"min": 1, "tau_a_phi": 0, "max": 9}, "t_end.tau_a_phi"),
     ],
 )
 def test_bad_config_value_stops_before_any_job(wf, tmp_path, path, value, named):
@@ -241,6 +242,22 @@ def test_t_end_rule_gives_the_documented_lengths():
     # ABPs: B2 = 0 drops tau_a; 3 tau_r = 135 > max = 100
     assert got["abps", 0.0, 0.0] == 100.0
     assert got["abps", 0.0, 1.0] == 100.0
+    # tau_a_phi: tau_a/phi at rest; phi = 0.4, B2 = 0.2: 12 * 5 / 0.4 = 150 > 20 tau_a = 100;
+    # phi = 0.1: 600, capped; B2 = -0.05, phi = 0.4: 12 * 20 / 0.4 = 600, capped
+    sh.update(phi=[0.1, 0.4], shear_rate=[0, 1])
+    sh["t_end"] = {"min": 20, "tau_a": 20, "tau_a_phi": 12, "max": 300}
+    runs = expand_runs(load_workflow_config(cfg))
+    got = {(r.scene, r.phi, r.case.B2, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
+    assert got["shakers", 0.4, 0.2, 0.0] == got["shakers", 0.4, 0.2, 1.0] == 150.0
+    assert got["shakers", 0.1, 0.2, 0.0] == 300.0
+    assert got["shakers", 0.4, -0.05, 1.0] == 300.0
+    sh["t_end"]["tau_a_phi"] = 2  # 2 * 5 / 0.4 = 25 < 20 tau_a: tau_a decides
+    runs = expand_runs(load_workflow_config(cfg))
+    got = {(r.scene, r.phi, r.case.B2, r.shear_rate): rc["t_end"] for r, rc in runs.values()}
+    assert got["shakers", 0.4, 0.2, 0.0] == 100.0 and got["shakers", 0.1, 0.2, 0.0] == 100.0
+    assert got["abps", 0.1, 0.0, 0.0] == 100.0  # B2 = 0 drops tau_a_phi as well
+    sh.update(phi=[0.1], shear_rate=[0, 0.01, 0.1, 1])
+    sh["t_end"] = {"min": 20, "strain": 5, "tau_a": 20, "max": 300}
     ab["t_end"] = {"min": 20, "tau_r": 0.5, "max": 100}  # 22.5
     ab["cases"] = [{"B1": 0.1, "tau_r": 45.0}, {"B1": 0.01, "tau_r": 15.0}]  # 22.5, 7.5
     sh["t_end"] = {"min": 0.33, "max": 1.0}  # rounded up to a frame interval (0.1)

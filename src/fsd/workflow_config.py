@@ -141,10 +141,14 @@ class RunLength(_Strict):
 
     For a run of shear rate γ̇, stresslet B2 and reorientation time τ_r::
 
-        t_end = min(max(min, strain/γ̇, tau_a·τ_a, tau_r·τ_r), max)
+        t_end = min(max(min, strain/γ̇, tau_a·τ_a, tau_a_phi·τ_a/φ, tau_r·τ_r), max)
 
     with τ_a = a/|B2| (a = 1; the active time of the shakers, as on the γ̇τ_a
-    axis of the figures) and τ_r the ABPs' reorientation time.  At γ̇ = 0
+    axis of the figures) and τ_r the ABPs' reorientation time.  ``tau_a_phi``
+    is for rest runs of shakers: their orientations decorrelate through the
+    neighbours' stresslet flows, whose rate falls with φ, so the orientation
+    memory τ_p grows as φ falls (measured at N = 128, |B2| = 0.2: τ_p φ/τ_a =
+    5-11 over φ = 0.1-0.4, src/fsd/data/d0/README.md).  At γ̇ = 0
     ``strain`` gives its limit γ̇ → 0, i.e. the cap: a rest run is the
     reference of every sheared run of its scene (Φ_0, Π_0, D0) and must be
     at least as long as the slowest of them; D0 in particular needs the
@@ -167,6 +171,12 @@ class RunLength(_Strict):
     tau_a: float | None = Field(
         None, gt=0, allow_inf_nan=False, description="t_end >= tau_a * a/|B2| (B2 != 0)"
     )
+    tau_a_phi: float | None = Field(
+        None,
+        gt=0,
+        allow_inf_nan=False,
+        description="t_end >= tau_a_phi * a/(|B2| phi) (B2 != 0): rest runs of dilute shakers",
+    )
     tau_r: float | None = Field(
         None, gt=0, allow_inf_nan=False, description="t_end >= tau_r * reorientation time (ABPs)"
     )
@@ -180,13 +190,15 @@ class RunLength(_Strict):
             raise ValueError(f"max = {v} is below min = {lo}")
         return v
 
-    def length(self, shear_rate: float, B2: float, tau_r: float | None) -> float:
+    def length(self, shear_rate: float, B2: float, tau_r: float | None, phi: float) -> float:
         """The unrounded run length of one run (see the class docstring)."""
         t = self.min
         if self.strain is not None:
             t = max(t, self.strain / shear_rate if shear_rate > 0 else math.inf)
         if self.tau_a is not None and B2 != 0:
             t = max(t, self.tau_a / abs(B2))
+        if self.tau_a_phi is not None and B2 != 0:
+            t = max(t, self.tau_a_phi / (abs(B2) * phi))
         if self.tau_r is not None and tau_r is not None:
             t = max(t, self.tau_r * tau_r)
         return min(t, self.max)
@@ -218,7 +230,7 @@ class Scene(_Strict):
         Discriminator(_t_end_kind),
     ] = Field(
         10.0,
-        description="end time: a number, or a rule {min, strain, tau_a, tau_r, max} (RunLength)",
+        description="end time: a number, or a rule {min, strain, tau_a, tau_a_phi, tau_r, max} (RunLength)",
     )
     integrator: Literal["euler", "heun", "adaptive"] = "euler"
     adaptive: Adaptive | None = Field(
@@ -496,7 +508,7 @@ def resolve_t_end(run: Run, scene: Scene) -> float:
     if not isinstance(rule, RunLength):
         return float(rule)
     unit = scene.output.frame_every * scene.dt  # the frame interval
-    t = rule.length(run.shear_rate, run.case.B2, run.case.tau_r)
+    t = rule.length(run.shear_rate, run.case.B2, run.case.tau_r, run.phi)
     k = math.ceil(t / unit - 1e-9)
     if k * unit > rule.max * (1 + 1e-12):
         k = max(1, math.floor(rule.max / unit + 1e-9))
