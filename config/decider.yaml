@@ -35,8 +35,9 @@
 # -0.0213 +- 0.0029 (z = 7.4), pullers +0.0136 +- 0.0032 (z = 4.2), both
 # reproduced and at steady state as ensembles; the spread per seed was
 # 0.014-0.016, above the 0.009-0.013 of seeds 1-4, so pullers end just short
-# of +-0.003 (about 27 seeds would reach it).
-description: "decider: pullers against pushers at phi = 0.4, Pe ~ 3, N = 128, 24 seeds of t = 400"
+# of +-0.003 (about 27 seeds would reach it).  Seeds 25-28 are added for it
+# (28 = 24 x (0.0032/0.003)^2, rounded up).
+description: "decider: pullers against pushers at phi = 0.4, Pe ~ 3, N = 128, 28 seeds of t = 400"
 figures: [fig_pxpy]
 reduce: {groups: 8}
 scenes:
@@ -51,7 +52,7 @@ scenes:
     cases: [{B2: 0.2}, {B2: -0.2}]
     shear_rate: [0.015]    # Pe ~ 3 with D0 ~ 5e-3 at phi = 0.4
     seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20,
-            21, 22, 23, 24]
+            21, 22, 23, 24, 25, 26, 27, 28]
     dt: 0.025
     t_end: 400.0           # 4 orientation memories
     output: {frame_every: 40, series_every: 1, checkpoint_every: 400}
