@@ -13,13 +13,16 @@
 # lags; D0 = 5.2e-3 +- 0.5e-3 over lags 106-241.  At phi = 0.2 C_p = 0.5 at
 # tau = 100 (config/config.yaml header), so tau_p ~ 150 and the fit window
 # [tau_p, 2 tau_p] needs a steady window of 4 tau_p ~ 600 after a transient of
-# ~100: t_end = 160 tau_a = 800 for |B2| = 0.2.  phi = 0.1 may need longer; its
-# row says so (column note) if it does.
+# ~100: t_end = 160 tau_a = 800 for |B2| = 0.2.
 # Measured (2026-12-20, all nine runs, 1.68 CPU hours, archive/d0*/): resolved
 # at phi = 0.2 (pullers), 0.3, 0.4 and for the tau_a check (ratio 1.021 +-
-# 0.086); not at phi = 0.1 (tau_p = 228-282, fit window under a factor 2:
-# t_end ~ 1500 needed) nor for pushers at 0.2 (MSD slopes of the halves
-# differ); rows and notes in src/fsd/data/d0/README.md.
+# 0.086); not at phi = 0.1 (tau_p = 228-282, fit window under a factor 2)
+# nor for pushers at 0.2 (MSD slopes of the halves differ).  The memory grows
+# as phi falls (tau_p phi/tau_a = 5-11 over phi = 0.1-0.4), so the rule has a
+# term tau_a_phi = 30: t_end >= 30 tau_a/phi = 1500 at phi = 0.1, below 800
+# elsewhere.  The phi = 0.1 runs at t = 1500 (2026-12-20, 882 and 955 CPU s)
+# are resolved: D0 = 12.3 +- 0.4 and 10.1 +- 0.7 (1e-3); rows and notes in
+# src/fsd/data/d0/README.md.
 # B2 = 0.1 at phi = 0.4 checks the tau_a scaling D0 ~ |B2| that the paper
 # config's B2 = +-0.05, +-0.1 rely on (fsd.analysis.d0.tau_a_scaling): t_end
 # = 160 tau_a = 1600.

@@ -14,7 +14,7 @@ model: fsd
 tolerance: 0.001
 integrator: adaptive
 dt: 0.025
-t_end: 800.0
+t_end: 1500.0
 output:
   frame_every: 40
   series_every: 4
