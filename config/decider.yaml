@@ -9,7 +9,7 @@
 # the default run's four runs (results/runs/decider/, results/configs/decider/)
 # can be copied into RUNDIR/results and are not run again.
 #
-# Why 24 seeds of t_end = 400.  Measured (2026-12-18, the default run's
+# Why 24 (now 28) seeds of t_end = 400.  Measured (2026-12-18, the default run's
 # decider, seeds 1-4, N = 128, fsd.analysis.tables.average_seeds): pullers
 # <p_x p_y> = +0.0044 +- 0.0046, pushers -0.0290 +- 0.0063 (errors across the
 # seeds; the single runs' block errors are 0.002-0.009), eta_r 7.25 +- 0.18
@@ -36,7 +36,10 @@
 # reproduced and at steady state as ensembles; the spread per seed was
 # 0.014-0.016, above the 0.009-0.013 of seeds 1-4, so pullers end just short
 # of +-0.003 (about 27 seeds would reach it).  Seeds 25-28 are added for it
-# (28 = 24 x (0.0032/0.003)^2, rounded up).
+# (28 = 24 x (0.0032/0.003)^2, rounded up).  Result with 28 seeds (2026-12-20,
+# seeds 25-28 at 366a598, 353-416 CPU s each): pushers -0.0218 +- 0.0027
+# (z = 8.1), pullers +0.0146 +- 0.0028 (z = 5.2): both within +-0.003;
+# eta_r 9.29 +- 0.14 and 7.67 +- 0.13; ensemble transients end at t = 61, 56.
 description: "decider: pullers against pushers at phi = 0.4, Pe ~ 3, N = 128, 28 seeds of t = 400"
 figures: [fig_pxpy]
 reduce: {groups: 8}
