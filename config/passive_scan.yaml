@@ -14,6 +14,13 @@
 # apart, and the shear force 6 pi eta a^2 gamma-dot falls with gamma-dot, so
 # the pairs sit farther apart (less lubrication, lower eta_r) at low
 # gamma-dot, and the repulsive time 1/(F0 kappa) against 1/gamma-dot sets where.
+# Result (2026-12-20, all 30 runs at 069ff90, archive/passive/): KD phi_m at
+# alpha = 2.5 = 0.629, 0.639, 0.633, 0.617, 0.610, 0.581 (+- 0.001-0.004) at
+# gamma-dot = 0.01, 0.03, 0.1, 0.3, 1, 3: the paper's 0.66 holds at no rate
+# (0.021 +- 0.003 below it at best, gamma-dot = 0.03; 0.050 below at 1).
+# eta_r at phi = 0.4 is 4.8-5.1 for gamma-dot <= 1 and 5.5 at 3 (KD of the
+# paper: 4.65).  Claim visc.phi_m_scan: "not at steady state" (23 of 30 runs
+# unsettled by fsd.analysis.steady; the short-window drift test, README).
 # Run lengths: strain 8 (the steady window of the gamma-dot = 1 runs starts
 # at strain ~4), at least t = 20, at most 800 (gamma-dot = 0.01).
 description: "passive scan: N = 128, phi = 0.1-0.45, gamma-dot = 0.01-3, strain 8"
