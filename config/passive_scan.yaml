@@ -19,7 +19,7 @@
 # gamma-dot = 0.01, 0.03, 0.1, 0.3, 1, 3: the paper's 0.66 holds at no rate
 # (0.021 +- 0.003 below it at best, gamma-dot = 0.03; 0.050 below at 1).
 # eta_r at phi = 0.4 is 4.8-5.1 for gamma-dot <= 1 and 5.5 at 3 (KD of the
-# paper: 4.65).  Claim visc.phi_m_scan: "not at steady state" (23 of 30 runs
+# paper: 4.65).  Claim visc.phi_m_scan: "not at steady state" (21 of 30 runs
 # unsettled by fsd.analysis.steady; the short-window drift test, README).
 # Run lengths: strain 8 (the steady window of the gamma-dot = 1 runs starts
 # at strain ~4), at least t = 20, at most 800 (gamma-dot = 0.01).
