@@ -1,0 +1,79 @@
+"""How often the steady-state drift test flags a stationary series, and how often it finds a drift.
+
+``fsd.analysis.steady.window_drift`` splits a window into four pieces and
+compares their means, each with the error 2 τ_int var/n of its own samples.
+τ_int of a piece shorter than a few correlation times is underestimated, so
+stationary short windows are flagged far more often than the nominal
+α = 1e-3.  This measures that on AR(1) series of L correlation times with a
+linear drift of ``drift`` standard deviations over the window, for the rule
+in fsd and for a candidate that floors each piece's τ_int by the τ_int of the
+linearly detrended whole window::
+
+    python bench/steady_calibration.py              # 100 series per cell
+    python bench/steady_calibration.py --series 400
+
+It prints the fraction of series flagged per (L, drift): at drift 0 the false
+alarm rate, above it the power.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+from scipy import stats
+
+from fsd.analysis.steady import DRIFT_ALPHA, integrated_autocorrelation_time, window_drift
+
+
+def ar1(rng, n: int, tau: float) -> np.ndarray:
+    """A unit-variance AR(1) series of n samples with correlation time tau (samples)."""
+    a = np.exp(-1.0 / tau)
+    noise = rng.normal(size=n) * np.sqrt(1.0 - a * a)
+    x = np.empty(n)
+    x[0] = rng.normal()
+    for i in range(1, n):
+        x[i] = a * x[i - 1] + noise[i]
+    return x
+
+
+def candidate_drift(x: np.ndarray, parts: int = 4, alpha: float = DRIFT_ALPHA) -> bool:
+    """The candidate rule: each piece's τ_int at least that of the detrended whole window."""
+    t = np.arange(x.size, dtype=np.float64)
+    residual = x - np.polyval(np.polyfit(t, x, 1), t)
+    tau_floor = integrated_autocorrelation_time(residual)
+    means, errs = [], []
+    for piece in np.array_split(x, parts):
+        tau = max(integrated_autocorrelation_time(piece), tau_floor)
+        means.append(piece.mean())
+        errs.append(2.0 * tau * piece.var() / piece.size)
+    weight = 1.0 / np.maximum(np.asarray(errs), 1e-300)
+    means = np.asarray(means)
+    centre = np.sum(weight * means) / np.sum(weight)
+    return float(np.sum(weight * (means - centre) ** 2)) > stats.chi2.ppf(1.0 - alpha, parts - 1)
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--series", type=int, default=100, help="series per cell")
+    ap.add_argument("--samples", type=int, default=2000, help="samples per series")
+    ap.add_argument("--seed", type=int, default=1)
+    args = ap.parse_args(argv)
+    rng = np.random.default_rng(args.seed)
+    n = args.samples
+    print(f"{args.series} AR(1) series of {n} samples per cell; fraction flagged")
+    print("| L (correlation times) | drift (sd) | fsd window_drift | candidate |")
+    print("| --- | --- | --- | --- |")
+    for length in (5, 10, 20, 50, 100):
+        for drift in (0.0, 1.0, 2.0, 4.0):
+            ramp = drift * np.linspace(-0.5, 0.5, n)
+            now = cand = 0
+            for _ in range(args.series):
+                x = ar1(rng, n, n / length) + ramp
+                now += window_drift(x)
+                cand += candidate_drift(x)
+            print(f"| {length} | {drift:g} | {now / args.series:.2f} | {cand / args.series:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
