@@ -152,18 +152,19 @@ def test_the_cost_report_subtracts_what_the_archive_holds():
 
     cfg = load_workflow_config(REPO / "config" / "decider.yaml")
     names = sorted(expand_runs(cfg))[:3]
+    n = 2 * len(cfg.scenes.decider.seeds)  # pullers and pushers, one run per seed
     df = config_cost(cfg, archived=names)
     row = df.set_index("scene").loc["decider"]
-    assert row["archived_runs"] == 3 and row["runs"] == 48
-    assert row["archived_cpu_h"] == pytest.approx(row["cpu_h"] * 3 / 48)  # equal runs
+    assert row["archived_runs"] == 3 and row["runs"] == n
+    assert row["archived_cpu_h"] == pytest.approx(row["cpu_h"] * 3 / n)  # equal runs
     text = cost_report(cfg, archived=names)
     left = row["cpu_h"] - row["archived_cpu_h"]
-    assert f"in the run archive: 3 runs (decider 3/48), {row['archived_cpu_h']:.2f}" in text
+    assert f"in the run archive: 3 runs (decider 3/{n}), {row['archived_cpu_h']:.2f}" in text
     assert f"left to run: {left:.2f} CPU hours" in text
     assert "in the run archive" not in cost_report(cfg)
     # what the archived runs took against what the table says of them
     text = cost_report(cfg, archived=names, measured={names[0]: 1800.0, names[1]: 1800.0})
-    est = row["cpu_h"] * 2 / 48
+    est = row["cpu_h"] * 2 / n
     assert f"took 1.00 CPU hours where the table estimates {est:.2f}" in text
     assert f"(measured / estimated = {1.0 / est:.2f})" in text
 
