@@ -21,9 +21,8 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from scipy import stats
 
-from fsd.analysis.steady import DRIFT_ALPHA, integrated_autocorrelation_time, window_drift
+from fsd.analysis.steady import integrated_autocorrelation_time, window_drift
 
 
 def ar1(rng, n: int, tau: float) -> np.ndarray:
@@ -37,20 +36,11 @@ def ar1(rng, n: int, tau: float) -> np.ndarray:
     return x
 
 
-def candidate_drift(x: np.ndarray, parts: int = 4, alpha: float = DRIFT_ALPHA) -> bool:
+def candidate_drift(x: np.ndarray) -> bool:
     """The candidate rule: each piece's τ_int at least that of the detrended whole window."""
     t = np.arange(x.size, dtype=np.float64)
     residual = x - np.polyval(np.polyfit(t, x, 1), t)
-    tau_floor = integrated_autocorrelation_time(residual)
-    means, errs = [], []
-    for piece in np.array_split(x, parts):
-        tau = max(integrated_autocorrelation_time(piece), tau_floor)
-        means.append(piece.mean())
-        errs.append(2.0 * tau * piece.var() / piece.size)
-    weight = 1.0 / np.maximum(np.asarray(errs), 1e-300)
-    means = np.asarray(means)
-    centre = np.sum(weight * means) / np.sum(weight)
-    return float(np.sum(weight * (means - centre) ** 2)) > stats.chi2.ppf(1.0 - alpha, parts - 1)
+    return window_drift(x, tau_floor=integrated_autocorrelation_time(residual))
 
 
 def main(argv=None) -> None:

@@ -207,10 +207,13 @@ def integrated_autocorrelation_time(x, c: float = 5.0) -> float:
     return float(tau[hit[0]] if hit.size else tau[-1])
 
 
-def window_drift(x, parts: int = 4, alpha: float = DRIFT_ALPHA) -> bool:
+def window_drift(x, parts: int = 4, alpha: float = DRIFT_ALPHA, tau_floor: float = 0.0) -> bool:
     """Whether the means of ``parts`` consecutive pieces of ``x`` disagree (a drift).
 
-    Each piece's mean has the variance 2 τ_int var/n of its own samples; the
+    Each piece's mean has the variance 2 τ_int var/n of its own samples (τ_int
+    in samples, at least ``tau_floor``: a piece's own τ_int comes out short
+    when the piece spans few correlation times; ``bench/steady_calibration.py``
+    measures a floor from the detrended whole window); the
     weighted spread of the means is compared with the χ² quantile with
     ``parts`` − 1 degrees of freedom at 1 − ``alpha``.  Measured through
     :func:`steady_start` on AR(1) series of 2000 and 8000 samples (40 each,
@@ -225,7 +228,12 @@ def window_drift(x, parts: int = 4, alpha: float = DRIFT_ALPHA) -> bool:
         return True  # too short to tell: not stationary as far as we know
     pieces = np.array_split(x, parts)
     m = np.array([p.mean() for p in pieces])
-    v = np.array([2.0 * integrated_autocorrelation_time(p) * p.var() / p.size for p in pieces])
+    v = np.array(
+        [
+            2.0 * max(integrated_autocorrelation_time(p), tau_floor) * p.var() / p.size
+            for p in pieces
+        ]
+    )
     if np.all(v <= 0):
         return bool(np.ptp(m) > 1e-12 * max(np.max(np.abs(m)), 1e-300))
     v = np.maximum(v, 1e-300)
