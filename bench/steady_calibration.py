@@ -1,19 +1,14 @@
 """How often the steady-state drift test flags a stationary series, and how often it finds a drift.
 
 ``fsd.analysis.steady.window_drift`` splits a window into four pieces and
-compares their means, each with the error 2 τ_int var/n of its own samples.
-τ_int of a piece shorter than a few correlation times is underestimated, so
-stationary short windows are flagged far more often than the nominal
-α = 1e-3.  This measures that on AR(1) series of L correlation times with a
-linear drift of ``drift`` standard deviations over the window, for the rule
-in fsd and for a candidate that floors each piece's τ_int by the τ_int of the
-linearly detrended whole window::
+compares their means with the error that the linearly detrended whole
+window gives a piece of their length.  This measures, on AR(1) series of L
+correlation times with a linear drift of ``drift`` standard deviations over
+the window, the fraction flagged: at drift 0 the false alarm rate (nominally
+α = 1e-3), above it the power::
 
     python bench/steady_calibration.py              # 100 series per cell
     python bench/steady_calibration.py --series 400
-
-It prints the fraction of series flagged per (L, drift): at drift 0 the false
-alarm rate, above it the power.
 """
 
 from __future__ import annotations
@@ -22,7 +17,7 @@ import argparse
 
 import numpy as np
 
-from fsd.analysis.steady import integrated_autocorrelation_time, window_drift
+from fsd.analysis.steady import window_drift
 
 
 def ar1(rng, n: int, tau: float) -> np.ndarray:
@@ -36,13 +31,6 @@ def ar1(rng, n: int, tau: float) -> np.ndarray:
     return x
 
 
-def candidate_drift(x: np.ndarray) -> bool:
-    """The candidate rule: each piece's τ_int at least that of the detrended whole window."""
-    t = np.arange(x.size, dtype=np.float64)
-    residual = x - np.polyval(np.polyfit(t, x, 1), t)
-    return window_drift(x, tau_floor=integrated_autocorrelation_time(residual))
-
-
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--series", type=int, default=100, help="series per cell")
@@ -52,17 +40,13 @@ def main(argv=None) -> None:
     rng = np.random.default_rng(args.seed)
     n = args.samples
     print(f"{args.series} AR(1) series of {n} samples per cell; fraction flagged")
-    print("| L (correlation times) | drift (sd) | fsd window_drift | candidate |")
-    print("| --- | --- | --- | --- |")
+    print("| L (correlation times) | drift (sd) | flagged by fsd window_drift |")
+    print("| --- | --- | --- |")
     for length in (5, 10, 20, 50, 100):
         for drift in (0.0, 1.0, 2.0, 4.0):
             ramp = drift * np.linspace(-0.5, 0.5, n)
-            now = cand = 0
-            for _ in range(args.series):
-                x = ar1(rng, n, n / length) + ramp
-                now += window_drift(x)
-                cand += candidate_drift(x)
-            print(f"| {length} | {drift:g} | {now / args.series:.2f} | {cand / args.series:.2f} |")
+            flagged = sum(window_drift(ar1(rng, n, n / length) + ramp) for _ in range(args.series))
+            print(f"| {length} | {drift:g} | {flagged / args.series:.2f} |")
 
 
 if __name__ == "__main__":

@@ -126,22 +126,24 @@ def test_window_shorter_than_a_few_correlation_times_is_not_settled(rng):
     assert s.tau_int == pytest.approx(0.5 * 1.99 / 0.01 * dt, rel=0.3)
 
 
-def test_window_drift_tau_floor_cuts_false_alarms_and_keeps_a_drift(rng):
-    """Pieces of a window 10 correlation times long underestimate their τ_int, so the
-    drift test flags stationary series far above α; a floor at the true τ_int
-    brings that down, while a drift of 10 standard deviations is still found (at
-    10 correlation times the pieces' means carry ≈ 0.9 sd each, so 4 sd is below
-    what any test calibrated at α = 1e-3 can see)."""
+def test_window_drift_is_near_its_level_on_short_stationary_windows(rng):
+    """Stationary AR(1) windows of 10 and 20 correlation times are rarely flagged
+    (measured 9 % and 2.5 %; the rule before 2026-12-21, which took each piece's
+    own τ_int and variance, flagged 52 % and 30 %), while linear drifts that a
+    test near its level can see are found: 10 sd over 10 correlation times
+    (each piece's mean then carries ≈ 0.9 sd) and 4 sd over 50."""
     from fsd.analysis.steady import window_drift
 
-    rho = np.exp(-1.0 / 200.0)  # 2000 samples: 10 correlation times
-    tau_true = (1 + rho) / (2 * (1 - rho))  # τ_int of an AR(1), in samples
-    xs = _ar1(rng, rho, 2000, reps=100) * np.sqrt(1 - rho**2)  # unit variance
-    ramp = 10.0 * np.linspace(-0.5, 0.5, 2000)
-    flagged = np.mean([window_drift(x) for x in xs])
-    floored = np.mean([window_drift(x, tau_floor=tau_true) for x in xs])
-    found = np.mean([window_drift(x + ramp, tau_floor=tau_true) for x in xs])
-    assert flagged > 0.3  # the known excess of the rule without a floor
-    assert floored < 0.1
-    assert found > 0.7
-    assert window_drift(xs[0], tau_floor=0.0) == window_drift(xs[0])  # the default is no floor
+    def unit_ar1(length, reps):
+        rho = np.exp(-length / 2000.0)  # 2000 samples of `length` correlation times
+        return _ar1(rng, rho, 2000, reps=reps) * np.sqrt(1 - rho**2)
+
+    ramp = np.linspace(-0.5, 0.5, 2000)
+    short, medium, long_ = unit_ar1(10, 100), unit_ar1(20, 100), unit_ar1(50, 50)
+    assert np.mean([window_drift(x) for x in short]) < 0.2
+    assert np.mean([window_drift(x) for x in medium]) < 0.1
+    assert np.mean([window_drift(x + 10.0 * ramp) for x in short]) > 0.9
+    assert np.mean([window_drift(x + 4.0 * ramp) for x in long_]) > 0.9
+    # exact cases: a constant window has no drift, a straight ramp has one
+    assert not window_drift(np.full(400, 2.0))
+    assert window_drift(np.linspace(0.0, 1.0, 400))

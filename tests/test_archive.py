@@ -11,6 +11,7 @@ import yaml
 from workflow_helpers import copy_workflow, job_stats, run_snakemake
 
 from fsd.__main__ import main as fsd_main
+from fsd.analysis.steady import STEADY_RULE
 from fsd.runs.archive import (
     ArchiveError,
     archive_run,
@@ -109,6 +110,16 @@ def test_only_finished_reduced_runs_are_archived(ran, tmp_path):
     assert archived_tables(tmp_path / "arch", RUN, text) == ["scalars", "samples", "frames"]
     assert archived_tables(tmp_path / "arch", RUN, text + "# other\n") == []
     assert archived_tables(tmp_path / "arch", "size/other", text) == []
+    # an entry judged by another steady-state rule (or from before the record)
+    # does not offer its scalars: the run is reduced again
+    prov_path = out / "provenance.json"
+    prov = json.loads(prov_path.read_text())
+    assert prov["steady_rule"] == STEADY_RULE
+    prov_path.write_text(json.dumps({**prov, "steady_rule": STEADY_RULE - 1}))
+    assert archived_tables(tmp_path / "arch", RUN, text) == ["samples", "frames"]
+    prov.pop("steady_rule")
+    prov_path.write_text(json.dumps(prov))
+    assert archived_tables(tmp_path / "arch", RUN, text) == ["samples", "frames"]
     # archiving again writes the same bytes (no time in the gzip header)
     out = archive_run(results, RUN, tmp_path / "arch")
     assert {p.name: p.read_bytes() for p in out.glob("*.csv.gz")} == first

@@ -6,6 +6,7 @@ import yaml
 
 import fsd
 from fsd.analysis.figures import module_file
+from fsd.analysis.steady import STEADY_RULE
 from fsd.cost import print_cost_report, runtime_minutes
 from fsd.runs.archive import archived_runs
 from fsd.workflow_config import (

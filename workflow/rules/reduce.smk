@@ -14,6 +14,7 @@ rule reduce_run:
         "results/logs/reduce/{scene}/{point}.log",
     params:
         version=VERSION,
+        steady_rule=STEADY_RULE,  # a new steady-state rule reduces the runs again
         groups=CFG.reduce.groups,
     resources:
         mem_mb=2000,

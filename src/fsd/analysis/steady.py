@@ -30,6 +30,7 @@ from scipy import stats
 
 __all__ = [
     "MIN_WINDOW_TAUS",
+    "STEADY_RULE",
     "BlockAverage",
     "SteadyState",
     "mser_truncation",
@@ -75,6 +76,12 @@ MIN_WINDOW_TAUS = 5.0
 #: bounds it by n/5), so the τ criterion alone passes a slow drift such as the
 #: orientation memory of ~100 time units at N = 128 in a run of t = 20.
 DRIFT_ALPHA = 1e-3
+#: The version of the rule that marks a run settled (:func:`steady_start`), kept
+#: with archived tables (:mod:`fsd.runs.archive`) so that tables judged by
+#: another rule are reduced again: 1, before 2026-12-21, compared the pieces of
+#: the window each with its own τ_int and variance; 2 with those of the
+#: detrended window (:func:`window_drift`).
+STEADY_RULE = 2
 
 
 @dataclass(frozen=True)
@@ -207,37 +214,39 @@ def integrated_autocorrelation_time(x, c: float = 5.0) -> float:
     return float(tau[hit[0]] if hit.size else tau[-1])
 
 
-def window_drift(x, parts: int = 4, alpha: float = DRIFT_ALPHA, tau_floor: float = 0.0) -> bool:
+def window_drift(x, parts: int = 4, alpha: float = DRIFT_ALPHA) -> bool:
     """Whether the means of ``parts`` consecutive pieces of ``x`` disagree (a drift).
 
-    Each piece's mean has the variance 2 τ_int var/n of its own samples (τ_int
-    in samples, at least ``tau_floor``: a piece's own τ_int comes out short
-    when the piece spans few correlation times; ``bench/steady_calibration.py``
-    measures a floor from the detrended whole window); the
-    weighted spread of the means is compared with the χ² quantile with
-    ``parts`` − 1 degrees of freedom at 1 − ``alpha``.  Measured through
-    :func:`steady_start` on AR(1) series of 2000 and 8000 samples (40 each,
-    2026-12-17, α = 1e-3): a series 1-2 correlation times long is found not
-    settled in 65-78 % of cases, 5 in 53-63 %, 10 in 43-45 %, 20 in 18-20 %,
-    50-100 in 0-15 %, 1000 in none.  A test on one window cannot do much
-    better (τ_int of a window shorter than the correlation time is
-    underestimated); the spread across seeds is the check that sees the rest.
+    The pieces' means are compared with the errors that the whole window
+    gives a piece of their length: 2 τ_int var/n_k, with var and τ_int (in
+    samples) of the window after its least-squares line is removed, so that
+    a drift does not inflate them.  The weighted spread of the means is
+    compared with the χ² quantile with ``parts`` − 1 degrees of freedom at
+    1 − ``alpha``.  Each piece's own τ_int and variance would not do: a piece
+    a few correlation times long underestimates both, and the test then
+    flags stationary windows of 10 correlation times in half the cases
+    (the rule before 2026-12-21).
+
+    Measured with ``python bench/steady_calibration.py --series 400``
+    (AR(1) series of 2000 samples, 2026-12-21; table in bench/README.md):
+    stationary windows of 5, 10, 20 and 50 correlation times are flagged in
+    16, 7, 2 and 0 % of cases (τ_int of a short window is still
+    underestimated); a linear drift of 4 standard deviations over the window
+    is found in 77-100 % of them.  The spread across seeds is the check that
+    sees slower drifts (:func:`ensemble_settled`).
     """
     x = np.asarray(x, dtype=np.float64).ravel()
     if x.size < 8 * parts:
         return True  # too short to tell: not stationary as far as we know
+    t = np.arange(x.size, dtype=np.float64)
+    residual = x - np.polyval(np.polyfit(t, x, 1), t)
+    var = float(np.dot(residual, residual)) / (x.size - 2)
     pieces = np.array_split(x, parts)
     m = np.array([p.mean() for p in pieces])
-    v = np.array(
-        [
-            2.0 * max(integrated_autocorrelation_time(p), tau_floor) * p.var() / p.size
-            for p in pieces
-        ]
-    )
-    if np.all(v <= 0):
+    if var <= 0.0:  # a straight line: constant (no drift) or not
         return bool(np.ptp(m) > 1e-12 * max(np.max(np.abs(m)), 1e-300))
-    v = np.maximum(v, 1e-300)
-    w = 1.0 / v
+    tau = integrated_autocorrelation_time(residual)
+    w = np.array([p.size for p in pieces], dtype=np.float64) / (2.0 * tau * var)
     mu = float(np.sum(w * m) / np.sum(w))
     chi2 = float(np.sum(w * (m - mu) ** 2))
     return chi2 > float(stats.chi2.ppf(1.0 - alpha, parts - 1))

@@ -202,7 +202,7 @@ def _sphere_frame(d) -> pd.DataFrame:
 
 def reduce_series(ds, max_points: int = 2000) -> dict[str, pd.DataFrame]:
     """Time-series tables of one run: ``samples`` (decimated Φ_int, Φ_ext, Φ_int/Φ_iso,
-    Σ_p,xy, and the per-frame ``orientation`` order and, for shakers, the
+    Σ_p,xy and tr Σ_p: the bulk series of :func:`._common.run_steady_state`), and the per-frame ``orientation`` order and, for shakers, the
     ``frames`` table of the Φ parts (fig:phi-edi0 a and inset)."""
     from .orientation import orientation_series
 
@@ -210,10 +210,14 @@ def reduce_series(ds, max_points: int = 2000) -> dict[str, pd.DataFrame]:
     d = dissipation_series(ds, max_points)
     cols = [k for k in ("Phi_int", "Phi_ext", "Phi_int_over_iso") if k in d]
     samples = pd.DataFrame({"time": d["sample_time"], **{k: d[k] for k in cols}})
-    sig = C.particle_stress_series(ds)[:, 0, 1]
-    b = max(1, int(np.ceil(sig.size / max_points))) if max_points else 1
-    n = (sig.size // b) * b
-    samples["Sigma_xy"] = sig[:n].reshape(-1, b).mean(axis=1)
+    stress = C.particle_stress_series(ds)
+    b = max(1, int(np.ceil(stress.shape[0] / max_points))) if max_points else 1
+    n = (stress.shape[0] // b) * b
+    for name, sig in (
+        ("Sigma_xy", stress[:, 0, 1]),
+        ("Sigma_tr", np.trace(stress, axis1=1, axis2=2)),
+    ):
+        samples[name] = sig[:n].reshape(-1, b).mean(axis=1)
     o = orientation_series(ds)
     frames = pd.DataFrame(
         {"time": o["time"], "pxpy": o["pxpy"], "polar": o["polar"], "nematic": o["nematic"]}
@@ -351,8 +355,9 @@ def add_rest_normalisation(
 
 #: The bulk series of the samples table whose seed average judges a point's
 #: transient (:func:`add_ensemble_transients`): those of
-#: :func:`._common.run_steady_state` that the table holds (tr Σ_p is not in it).
-ENSEMBLE_SERIES = ("Sigma_xy", "Phi_int", "Phi_ext")
+#: :func:`._common.run_steady_state` (tables reduced before 2026-12-21 lack
+#: tr Σ_p, ``Sigma_tr``; the columns a table has are used).
+ENSEMBLE_SERIES = ("Sigma_xy", "Sigma_tr", "Phi_int", "Phi_ext")
 
 
 def add_ensemble_transients(wide: pd.DataFrame, samples: pd.DataFrame) -> pd.DataFrame:
@@ -361,7 +366,7 @@ def add_ensemble_transients(wide: pd.DataFrame, samples: pd.DataFrame) -> pd.Dat
     ``samples``: the merged samples tables (:func:`reduce_series`) of the same
     runs.  For each point with at least :data:`.steady.ENSEMBLE_SEEDS`
     complete seeds, :func:`.steady.ensemble_transient` of the seeds'
-    :data:`ENSEMBLE_SERIES` (cut to the shortest run) gives where the
+    :data:`ENSEMBLE_SERIES` that every one of them has (cut to the shortest run) gives where the
     transient of their average ends, and whether it ended; every row of the
     point carries it.  Other rows get NaN (:func:`average_seeds` then needs
     every seed settled).
@@ -392,7 +397,10 @@ def add_ensemble_transients(wide: pd.DataFrame, samples: pd.DataFrame) -> pd.Dat
         times = runs[0]["time"].to_numpy(dtype=float)[:n]
         if any(not np.allclose(r["time"].to_numpy(dtype=float)[:n], times) for r in runs):
             continue  # seeds sampled on different times: no common average
-        state = ensemble_transient(times, *(r[cols].to_numpy(dtype=float)[:n] for r in runs))
+        have = [c for c in cols if all(r[c].iloc[:n].notna().all() for r in runs)]
+        if not have:
+            continue
+        state = ensemble_transient(times, *(r[have].to_numpy(dtype=float)[:n] for r in runs))
         out.loc[g.index, "ensemble_t0"] = state.t0
         out.loc[g.index, "ensemble_over"] = bool(state.transient_over)
     return out

@@ -31,10 +31,15 @@ import json
 import shutil
 from pathlib import Path
 
+from ..analysis.steady import STEADY_RULE
 from ..workflow_config import CURVES
 
 #: the per-run tables the archive keeps (rules reduce_run, reduce_curves, reduce_d0)
 RUN_TABLES = ("scalars", "samples", "frames", *CURVES, "d0", "d0_curves")
+#: the tables that carry a run's steady-state verdict: an entry archived under
+#: another :data:`fsd.analysis.steady.STEADY_RULE` does not offer them (the
+#: run is reduced again from its trajectory, or runs again)
+STEADY_TABLES = ("scalars",)
 
 
 class ArchiveError(ValueError):
@@ -137,6 +142,7 @@ def archive_run(results, name: str, dest, *, replace: bool = False) -> Path:
         "wall_seconds": _job_seconds(results, name, "s"),
         "cpu_seconds": _job_seconds(results, name, "cpu_time"),
         "tables": present,
+        "steady_rule": STEADY_RULE,
     }
     (out / "provenance.json").write_text(json.dumps(prov, indent=1, sort_keys=True) + "\n")
     return out
@@ -162,14 +168,23 @@ def finished_runs(results, scene: str | None = None) -> list[str]:
 def archived_tables(archive, name: str, config_text: str) -> list[str]:
     """The tables the archive holds for run ``name`` when its configuration is
     ``config_text``; empty when the run is not archived or was run with another
-    configuration (then it must run again)."""
+    configuration (then it must run again).  Without :data:`STEADY_TABLES` when
+    the entry was archived under another steady-state rule (entries without
+    the record are of rule 1)."""
     d = Path(archive) / name
     try:
         if (d / "config.yaml").read_text() != config_text:
             return []
     except OSError:
         return []
-    return [t for t in RUN_TABLES if (d / f"{t}.csv.gz").exists()]
+    tables = [t for t in RUN_TABLES if (d / f"{t}.csv.gz").exists()]
+    try:
+        rule = json.loads((d / "provenance.json").read_text()).get("steady_rule", 1)
+    except (OSError, ValueError):
+        rule = 1
+    if rule != STEADY_RULE:
+        tables = [t for t in tables if t not in STEADY_TABLES]
+    return tables
 
 
 def archived_runs(runs: dict, archive) -> dict[str, list[str]]:
