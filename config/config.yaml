@@ -109,11 +109,29 @@
 #   factor; column D0_source says which).
 # - the ABPs (t_end = 60, 0.4-4 tau_r), passive spheres (KD phi_m) and the
 #   rest states (Phi_0 against phi, fig:phi-edi0) as before.
+#
+# Revision 2026-12-20 (steady rule 2, fsd.analysis.steady.STEADY_RULE).  With
+# the drift test recalibrated (bench/README.md), the runs above were judged
+# again: of the 54 shaker rest runs of t = 20-40 (scenes shakers, shakers_rest)
+# 41 had not ended their transient (MSER at its cap, half the run), 10 drifted
+# and 3 settled; at rest tau_int is 15-70 and the transient ends at t = 40-245
+# (the long rest runs of scene d0, 7 of 8 settled).  Of the sheared points at
+# gamma-dot = 0.1 (t = 40) and 0.3 (t = 20), 23 of 32 runs were unsettled
+# (10 transients, 13 drifts), against 7 of 32 at gamma-dot = 1 and 3 (t = 20,
+# strain >= 20).  Any unsettled point holds back a whole claim, so:
+# - the rest states of the shaker figures are the d0 scene's long runs
+#   (rest_from: [d0]; one seed, t = 800-1500): the shakers' own rest runs and
+#   the scene shakers_rest (extra phi at t = 20) are cut;
+# - the sheared shakers run at least 10 strains (t_end rule {min: 20, strain:
+#   10, max: 100}: 100 at gamma-dot = 0.1, 33.4 at 0.3, 20 above; the runs at
+#   1 and 3 are unchanged).
+# By the cost table this is 4.33 CPU-hours (the revision before: 4.47), 119 runs.
+rest_from: [d0]  # the shaker figures' rest states: the long rest runs (header)
 description: "default, reduced scale: N = 128 (size scene 128-256), fsd, adaptive heun dt <= 0.025, balanced orientations, the phi = 0.4 decider"
 reduce: {groups: 8}
 scenes:
   shakers:
-    description: "tab:shakers, reduced: 4 phi, B2 = +-0.2, 5 shear rates (Pe >~ 20), 2 seeds"
+    description: "tab:shakers, reduced: 4 phi, B2 = +-0.2, 4 shear rates (Pe >~ 8), 2 seeds; rest states from scene d0"
     model: fsd
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
@@ -121,28 +139,12 @@ scenes:
     N: [128]
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{B2: 0.2}, {B2: -0.2}]
-    shear_rate: [0, 0.1, 0.3, 1, 3]   # lower rates cut (header)
+    shear_rate: [0.1, 0.3, 1, 3]   # lower rates cut; rest: scene d0 (header)
     seeds: [1, 2]          # averaged per point, error across seeds (header)
-    rest_seeds: [1, 2, 3]  # three initial conditions at rest (fig:phi-edi0)
     dt: 0.025
-    t_end: {min: 20, strain: 4, max: 40}  # 40 at gamma-dot = 0.1 and at rest, 20 above
+    t_end: {min: 20, strain: 10, max: 100}  # 100 at gamma-dot = 0.1, 33.4 at 0.3, 20 above
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
     resources: {mem_mb: 1000}  # runtime: from the cost table
-  shakers_rest:
-    description: "tab:shakers last row: extra phi without shear"
-    model: fsd
-    orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
-    integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
-    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
-    N: [128]
-    phi: [0.05, 0.15, 0.25, 0.35, 0.45]
-    cases: [{B2: 0.2}, {B2: -0.2}]
-    shear_rate: [0]
-    rest_seeds: [1, 2, 3]
-    dt: 0.025
-    t_end: 20.0
-    output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
-    resources: {mem_mb: 1000}
   abps:
     description: "tab:ABPs: five persistence lengths at phi = 0.1"
     model: fsd

@@ -128,7 +128,7 @@ def test_window_shorter_than_a_few_correlation_times_is_not_settled(rng):
 
 def test_window_drift_is_near_its_level_on_short_stationary_windows(rng):
     """Stationary AR(1) windows of 10 and 20 correlation times are rarely flagged
-    (measured 9 % and 2.5 %; the rule before 2026-12-21, which took each piece's
+    (measured 7 % and 2 %; steady rule 1, which took each piece's
     own τ_int and variance, flagged 52 % and 30 %), while linear drifts that a
     test near its level can see are found: 10 sd over 10 correlation times
     (each piece's mean then carries ≈ 0.9 sd) and 4 sd over 50."""

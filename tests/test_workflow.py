@@ -24,6 +24,7 @@ from fsd.workflow_config import (
     PAPER_FIGURES,
     WorkflowConfigError,
     expand_runs,
+    figure_inputs,
     load_workflow_config,
     number,
     run_config_text,
@@ -67,8 +68,12 @@ def test_dry_run_builds_expected_jobs(wf, name):
     assert n > 0
     assert stats["simulate"] == n
     assert stats["run_config"] == n
-    # the runs of the D0 scenes are read by the D0 table only, not by a figure
-    only_d0 = {k: v for k, v in cfg["scenes"].items() if k in ("d0", "d0_scaling")}
+    # the runs of the D0 scenes are read by the D0 table only, not by a figure,
+    # unless they are the shaker figures' rest states (rest_from)
+    rest_from = cfg.get("rest_from") or []
+    only_d0 = {
+        k: v for k, v in cfg["scenes"].items() if k in ("d0", "d0_scaling") and k not in rest_from
+    }
     assert stats.get("reduce_run", 0) == n - (_expected_runs({"scenes": only_d0}) if only_d0 else 0)
     figs = cfg.get("figures", list(PAPER_FIGURES))
     for fig in figs:
@@ -387,6 +392,31 @@ def test_d0_scenes_hold_rest_runs_of_shakers_and_d0_from_names_real_scenes():
         load_workflow_config(ci)
     ci["d0_from"] = "packaged"
     assert load_workflow_config(ci).d0_runs() == []
+
+
+def test_rest_from_gives_the_shaker_figures_their_rest_states():
+    """The default takes its shakers' rest states from the long runs of scene d0;
+    a rest run in two scenes, or a scene without rest runs, is refused by key."""
+    cfg = load_workflow_config(REPO / "config" / "config.yaml")
+    assert cfg.rest_from == ["d0"]
+    rest = figure_inputs(cfg, "fig_phi_edi0")["scalars"]
+    assert rest and all(n.startswith("d0/") and "_gd0_" in n for n in rest)
+    pe = figure_inputs(cfg, "fig_Pe_edi")["scalars"]
+    assert set(rest) < set(pe) and any(n.startswith("shakers/") for n in pe)
+    assert any(n.startswith("d0/") for n in figure_inputs(cfg, "fig_gr")["rdf"])
+    # figures of other scenes do not read them
+    assert not any(n.startswith("d0/") for n in figure_inputs(cfg, "fig_eta_N")["scalars"])
+    raw = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    raw["scenes"]["shakers"]["shear_rate"] = [0, 1]  # the same rest runs as d0's
+    with pytest.raises(WorkflowConfigError, match="rest_from: the rest run .* in scenes"):
+        load_workflow_config(raw)
+    raw = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    raw["rest_from"] = ["abps"]
+    with pytest.raises(WorkflowConfigError, match="rest_from: scene 'abps' has no rest runs"):
+        load_workflow_config(raw)
+    raw["rest_from"] = ["shakers_rest"]  # not configured in the default
+    with pytest.raises(WorkflowConfigError, match="rest_from names scene 'shakers_rest'"):
+        load_workflow_config(raw)
 
 
 # -- clean names ------------------------------------------------------------------

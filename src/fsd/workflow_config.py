@@ -66,6 +66,10 @@ OPTIONAL_SCENES = ("shakers_rest", "decider")
 #: ``d0``, and ``d0_scaling`` with rest runs at a second |B2| (fsd.analysis.d0.tau_a_scaling).
 D0_SCENES = ("d0", "d0_scaling")
 
+#: The scenes whose own rest runs of shakers are rest states of the shaker
+#: figures (``rest_from`` adds others, whose run names must not repeat these).
+SHAKER_REST_SCENES = ("shakers", "shakers_rest")
+
 #: Curve tables of :func:`fsd.analysis.tables.reduce_curves`.
 CURVES = ("rdf", "contact_mu", "shear_plane", "contact_directions", "orientation")
 
@@ -331,6 +335,13 @@ class WorkflowConfig(_Strict):
         "shakers are long enough (rule d0_table), or 'packaged' (the table shipped with "
         "fsd); default: the scenes d0 and d0_scaling that are configured, else packaged",
     )
+    rest_from: list[str] | None = Field(
+        None,
+        description="scenes whose rest runs of shakers are also rest states of the "
+        "shaker figures (the points of fig_phi_edi0, Phi_0 and Pi_0 of the sheared "
+        "points, the rest curves of the structure figures), e.g. [d0]: long runs that "
+        "settle; default: only the shakers' own shear_rate-0 runs",
+    )
 
     archive: str | None = Field(
         "archive",
@@ -361,21 +372,44 @@ class WorkflowConfig(_Strict):
             if run.scene in scenes and run.shear_rate == 0 and run.kind == "shaker"
         )
 
+    def _rest_scenes(self, key: str, names) -> None:
+        """Refuse a list of scenes (config key ``key``) without rest runs of shakers."""
+        for name in names:
+            scene = getattr(self.scenes, name, None) if name in SCENES else None
+            if scene is None:
+                raise FieldsError(f"{key} names scene {name!r}, which is not configured", key)
+            if 0 not in scene.shear_rate or all(c.B2 == 0 for c in scene.cases):
+                raise FieldsError(
+                    f"{key}: scene {name!r} has no rest runs of shakers (shear_rate 0, B2 != 0)",
+                    key,
+                )
+
     @model_validator(mode="after")
     def _d0_from(self):
         if isinstance(self.d0_from, list):
-            for name in self.d0_from:
-                scene = getattr(self.scenes, name, None) if name in SCENES else None
-                if scene is None:
-                    raise FieldsError(
-                        f"d0_from names scene {name!r}, which is not configured", "d0_from"
-                    )
-                if 0 not in scene.shear_rate or all(c.B2 == 0 for c in scene.cases):
-                    raise FieldsError(
-                        f"d0_from: scene {name!r} has no rest runs of shakers "
-                        "(shear_rate 0, B2 != 0)",
-                        "d0_from",
-                    )
+            self._rest_scenes("d0_from", self.d0_from)
+        return self
+
+    @model_validator(mode="after")
+    def _rest_from(self):
+        if not self.rest_from:
+            return self
+        self._rest_scenes("rest_from", self.rest_from)
+        points: dict[str, str] = {}
+        for run, _ in expand_runs(self).values():
+            if run.shear_rate != 0 or run.kind != "shaker":
+                continue
+            if run.scene not in (*self.rest_from, *SHAKER_REST_SCENES):
+                continue
+            point = run.name.split("/", 1)[1]
+            if point in points and points[point] != run.scene:
+                raise FieldsError(
+                    f"rest_from: the rest run {point} is in scenes {points[point]!r} and "
+                    f"{run.scene!r}; a rest state must come from one of them (drop "
+                    "shear_rate 0 from one, or change its phi or seeds)",
+                    "rest_from",
+                )
+            points[point] = run.scene
         return self
 
     @model_validator(mode="after")
@@ -589,6 +623,8 @@ def figure_inputs(cfg: WorkflowConfig, fig: str) -> dict[str, list[str]]:
     runs = [r for r, _ in expand_runs(cfg).values()]
     scenes = FIGURES[fig]
     mine = [r for r in runs if r.scene in scenes]
+    rest_from = tuple(cfg.rest_from or ()) if "shakers" in scenes else ()
+    mine += [r for r in runs if r.scene in rest_from and r.shear_rate == 0 and r.kind == "shaker"]
     out: dict[str, list[str]] = {}
 
     def names(rs):
@@ -598,7 +634,7 @@ def figure_inputs(cfg: WorkflowConfig, fig: str) -> dict[str, list[str]]:
         p = _closest([r.phi for r in rs], target)
         return [r for r in rs if r.phi == p]
 
-    shakers = [r for r in mine if r.scene == "shakers"]
+    shakers = [r for r in mine if r.scene == "shakers" or r.scene in rest_from]
     abps = [r for r in mine if r.scene == "abps"]
     if fig == "fig_snaps":
         pullers = [r for r in shakers if r.case.B2 > 0]

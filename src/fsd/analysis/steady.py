@@ -78,7 +78,7 @@ MIN_WINDOW_TAUS = 5.0
 DRIFT_ALPHA = 1e-3
 #: The version of the rule that marks a run settled (:func:`steady_start`), kept
 #: with archived tables (:mod:`fsd.runs.archive`) so that tables judged by
-#: another rule are reduced again: 1, before 2026-12-21, compared the pieces of
+#: another rule are reduced again: 1 (until 2026-12-20) compared the pieces of
 #: the window each with its own τ_int and variance; 2 with those of the
 #: detrended window (:func:`window_drift`).
 STEADY_RULE = 2
@@ -225,10 +225,10 @@ def window_drift(x, parts: int = 4, alpha: float = DRIFT_ALPHA) -> bool:
     1 − ``alpha``.  Each piece's own τ_int and variance would not do: a piece
     a few correlation times long underestimates both, and the test then
     flags stationary windows of 10 correlation times in half the cases
-    (the rule before 2026-12-21).
+    (rule 1 of :data:`STEADY_RULE`).
 
     Measured with ``python bench/steady_calibration.py --series 400``
-    (AR(1) series of 2000 samples, 2026-12-21; table in bench/README.md):
+    (AR(1) series of 2000 samples, 2026-12-20; table in bench/README.md):
     stationary windows of 5, 10, 20 and 50 correlation times are flagged in
     16, 7, 2 and 0 % of cases (τ_int of a short window is still
     underestimated); a linear drift of 4 standard deviations over the window

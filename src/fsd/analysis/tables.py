@@ -355,7 +355,7 @@ def add_rest_normalisation(
 
 #: The bulk series of the samples table whose seed average judges a point's
 #: transient (:func:`add_ensemble_transients`): those of
-#: :func:`._common.run_steady_state` (tables reduced before 2026-12-21 lack
+#: :func:`._common.run_steady_state` (tables reduced under steady rule 1 lack
 #: tr Σ_p, ``Sigma_tr``; the columns a table has are used).
 ENSEMBLE_SERIES = ("Sigma_xy", "Sigma_tr", "Phi_int", "Phi_ext")
 
