@@ -330,6 +330,60 @@ def _bsr_matvec(indptr, indices, data, x, out):
             out[ib * R + a] = acc
 
 
+@njit(cache=True)
+def _bsr_matvec_6(indptr, indices, data, x, out):
+    """``_bsr_matvec`` for blocks of six rows (R_FU, R_FE): the six rows of a
+    block row summed side by side, each in the same order as there (so bitwise
+    the same), which turns one chain of dependent additions into six
+    independent ones; the single chain was the product's bottleneck (its
+    additions wait on each other, not on memory)."""
+    nrow = indptr.shape[0] - 1
+    C = data.shape[2]
+    for ib in range(nrow):
+        a0 = a1 = a2 = a3 = a4 = a5 = 0.0
+        for q in range(indptr[ib], indptr[ib + 1]):
+            c = C * indices[q]
+            for b in range(C):
+                xb = x[c + b]
+                a0 += data[q, 0, b] * xb
+                a1 += data[q, 1, b] * xb
+                a2 += data[q, 2, b] * xb
+                a3 += data[q, 3, b] * xb
+                a4 += data[q, 4, b] * xb
+                a5 += data[q, 5, b] * xb
+        o = 6 * ib
+        out[o] = a0
+        out[o + 1] = a1
+        out[o + 2] = a2
+        out[o + 3] = a3
+        out[o + 4] = a4
+        out[o + 5] = a5
+
+
+@njit(cache=True)
+def _bsr_matvec_5(indptr, indices, data, x, out):
+    """``_bsr_matvec_6`` for blocks of five rows (R_SU, R_SE)."""
+    nrow = indptr.shape[0] - 1
+    C = data.shape[2]
+    for ib in range(nrow):
+        a0 = a1 = a2 = a3 = a4 = 0.0
+        for q in range(indptr[ib], indptr[ib + 1]):
+            c = C * indices[q]
+            for b in range(C):
+                xb = x[c + b]
+                a0 += data[q, 0, b] * xb
+                a1 += data[q, 1, b] * xb
+                a2 += data[q, 2, b] * xb
+                a3 += data[q, 3, b] * xb
+                a4 += data[q, 4, b] * xb
+        o = 5 * ib
+        out[o] = a0
+        out[o + 1] = a1
+        out[o + 2] = a2
+        out[o + 3] = a3
+        out[o + 4] = a4
+
+
 @njit(cache=True, parallel=True)
 def _bsr6_apply_parallel(indptr, indices, data, x, out):
     """out = A x for a BSR matrix of 6×6 blocks (R_FU), threaded over block
@@ -558,7 +612,13 @@ class NearField:
         indptr, indices = self._blocks[:2]
         out = np.empty(rows * self.n)
         x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
-        _bsr_matvec(indptr, indices, self._blocks[2 + k], x, out)
+        data = self._blocks[2 + k]
+        if rows == 6:
+            _bsr_matvec_6(indptr, indices, data, x, out)
+        elif rows == 5:
+            _bsr_matvec_5(indptr, indices, data, x, out)
+        else:
+            _bsr_matvec(indptr, indices, data, x, out)
         return out
 
     def apply_FU(self, V) -> np.ndarray:
