@@ -411,3 +411,76 @@ def pair_order(pi, pj, n):
         order[start[k]] = p
         start[k] += 1
     return order
+
+
+@njit(cache=True)
+def grid_order(s, g0, g1, g2, tile, i, j, d, r):
+    """The far field's particle and pair order in one pass.
+
+    ``perm``: the particles by grid tile (edge ``tile`` nodes), then by grid
+    cell, the permutation ``np.lexsort((c2, c1, c0, t2, t1, t0))`` gives for
+    cells c = ⌊s (g0, g1, g2)⌋ and tiles t = c // tile (a stable sort of one
+    mixed-radix key, which orders as the lexsort does).  Returns perm, the
+    fractional positions s[perm], and the pairs (i, j, d, r) renumbered in
+    that order (pi = inv[i] with inv[perm] = arange(n)) and ordered by
+    ``pair_order``: pi, pj, d and r of the pairs in that order.
+    """
+    n = s.shape[0]
+    g = (g0, g1, g2)
+    cell = np.empty((n, 3), dtype=np.int64)
+    for p in range(n):
+        for k in range(3):
+            cell[p, k] = int(np.floor(s[p, k] * float(g[k])))
+    lo = np.empty(6, dtype=np.int64)
+    span = np.empty(6, dtype=np.int64)
+    for k in range(6):
+        lo[k] = 0
+        span[k] = 1
+    if n > 0:
+        vals = np.empty((n, 6), dtype=np.int64)
+        for p in range(n):
+            for k in range(3):
+                vals[p, k] = cell[p, k] // tile  # the tiles first, then the cells
+                vals[p, 3 + k] = cell[p, k]
+        for k in range(6):
+            a = vals[0, k]
+            b = vals[0, k]
+            for p in range(n):
+                a = min(a, vals[p, k])
+                b = max(b, vals[p, k])
+            lo[k] = a
+            span[k] = b - a + 1
+        key = np.empty(n, dtype=np.int64)
+        for p in range(n):
+            v = 0
+            for k in range(6):
+                v = v * span[k] + (vals[p, k] - lo[k])
+            key[p] = v
+        perm = np.argsort(key, kind="mergesort")
+    else:
+        perm = np.empty(0, dtype=np.int64)
+    sp = np.empty((n, 3))
+    inv = np.empty(n, dtype=np.int64)
+    for q in range(n):
+        inv[perm[q]] = q
+        for k in range(3):
+            sp[q, k] = s[perm[q], k]
+    P = i.shape[0]
+    pi0 = np.empty(P, dtype=np.int64)
+    pj0 = np.empty(P, dtype=np.int64)
+    for p in range(P):
+        pi0[p] = inv[i[p]]
+        pj0[p] = inv[j[p]]
+    order = pair_order(pi0, pj0, n)
+    pi = np.empty(P, dtype=np.int64)
+    pj = np.empty(P, dtype=np.int64)
+    pd = np.empty((P, 3))
+    pr = np.empty(P)
+    for q in range(P):
+        p = order[q]
+        pi[q] = pi0[p]
+        pj[q] = pj0[p]
+        for k in range(3):
+            pd[q, k] = d[p, k]
+        pr[q] = r[p]
+    return perm, sp, pi, pj, pd, pr

@@ -410,6 +410,39 @@ def outputs(U, G, basis, out):
 
 
 @njit(cache=True)
+def sources_permuted(y, perm, basis, yp, F, D):
+    """yp[p] = y[perm[p]] and ``sources(yp, basis, F, D)`` in one pass (the
+    same arithmetic, so bitwise the same F and D)."""
+    n = perm.shape[0]
+    for p in range(n):
+        k = perm[p]
+        for c in range(11):
+            yp[p, c] = y[k, c]
+    sources(yp, basis, F, D)
+
+
+@njit(cache=True)
+def outputs_self_permuted(U, G, yp, basis, s_u, s_w, s_e, perm, out):
+    """``outputs(U, G, basis, o)``, then ``add_self(yp, s_u, s_w, s_e, o)``,
+    then out[perm[p]] = o[p], in one pass and without o (each entry is the
+    same two operations in the same order, so bitwise the same)."""
+    n = U.shape[0]
+    for p in range(n):
+        k = perm[p]
+        for a in range(3):
+            out[k, a] = U[p, a] + s_u * yp[p, a]
+        out[k, 3] = 0.5 * (G[p, 1, 2] - G[p, 2, 1]) + s_w * yp[p, 3]
+        out[k, 4] = 0.5 * (G[p, 2, 0] - G[p, 0, 2]) + s_w * yp[p, 4]
+        out[k, 5] = 0.5 * (G[p, 0, 1] - G[p, 1, 0]) + s_w * yp[p, 5]
+        for m in range(5):
+            s = 0.0
+            for a in range(3):
+                for b in range(3):
+                    s += G[p, a, b] * basis[m, a, b]
+            out[k, 6 + m] = -s + s_e * yp[p, 6 + m]
+
+
+@njit(cache=True)
 def real_space_sum(pi, pj, d, r, F, D, tab, h, U, G):
     """Add the real-space pair sum to U (N,3), G (N,3,3) (serial).
 

@@ -25,7 +25,7 @@ import pyfftw
 from .. import tensors
 from ..kernels import ewald_real as er
 from ..kernels import spreading as sp
-from ..kernels.cells import pair_order
+from ..kernels.cells import grid_order
 
 #: Largest |tilt| the grid and stencil are built for (Lees–Edwards wraps to ±1/2,
 #: or to ±Lx/(2 Ly) in a box with Lx > Ly; see ``tilt_max``).
@@ -289,9 +289,10 @@ class FarFieldMobility:
         self.positions = x.copy()
         self.n = x.shape[0]
         self.threads = int(threads)
+        Lt = tuple(float(v) for v in box.L)
         if xi is None:
-            xi = _choose_xi_cached(tuple(float(v) for v in box.L), self.n, float(tol))
-        self.params = p = _parameters_cached(tuple(float(v) for v in box.L), float(tol), float(xi))
+            xi = _choose_xi_cached(Lt, self.n, float(tol))
+        self.params = p = _parameters_cached(Lt, float(tol), float(xi))
         self.table = real_space_table(p.xi, p.r_cut)
         if pairs is not None and pairs.cutoff >= p.r_cut:  # a list of these positions
             pl = pairs if pairs.cutoff == p.r_cut else pairs.within(p.r_cut)
@@ -310,22 +311,11 @@ class FarFieldMobility:
         n = self.n
         P1, P2, P3 = p.Ps
         # visit particles in grid order, tiles of TILE³ nodes first (memory locality
-        # of spreading, interpolation and the pair sum)
-        cell = np.floor(s * np.array(p.grid)).astype(np.int64)
-        tile = cell // TILE
-        self._perm = np.lexsort(
-            (cell[:, 2], cell[:, 1], cell[:, 0], tile[:, 2], tile[:, 1], tile[:, 0])
+        # of spreading, interpolation and the pair sum), and the pairs in the same
+        # order, sorted by their first particle (cells.grid_order: one pass)
+        self._perm, s, self._pi, self._pj, self._pd, self._pr = grid_order(
+            s, N1, N2, N3, TILE, pl.i, pl.j, pl.d, pl.r
         )
-        s = np.ascontiguousarray(s[self._perm])
-        # pairs in the same order, sorted by their first particle
-        inv = np.empty(n, dtype=np.int64)
-        inv[self._perm] = np.arange(n)
-        pi, pj = inv[pl.i], inv[pl.j]
-        order = pair_order(pi, pj, n)  # stable by min(pi, pj): a counting sort
-        self._pi = np.ascontiguousarray(pi[order])
-        self._pj = np.ascontiguousarray(pj[order])
-        self._pd = np.ascontiguousarray(pl.d[order])
-        self._pr = np.ascontiguousarray(pl.r[order])
         # the real-space scalars depend only on the pair distances: once per configuration
         self._fn = np.empty((len(pl), 11))
         er.pair_functions(self._pr, self.table.tab, self.table.h, self._fn)
@@ -341,13 +331,15 @@ class FarFieldMobility:
             self._start, self._u, self._start1, self._u1, self._gx, self._gy, self._gz,
         )  # fmt: skip
         self._stencil = (self._start, self._u, self._start1, self._u1, self._gx, self._gy, self._gz)
-        small = int(np.prod(p.grid)) <= FFT_SERIAL_MAX_NODES
+        small = math.prod(p.grid) <= FFT_SERIAL_MAX_NODES
         self.fft_threads = 1 if small else self.threads
         self._rarr, self._carr, self._fwd, self._bwd = _plans(p.grid, self.fft_threads)
-        self._mult = _multipliers(
-            tuple(float(v) for v in box.L), float(box.tilt), p.grid, p.xi, p.eta
-        )
+        self._mult = _multipliers(Lt, float(box.tilt), p.grid, p.xi, p.eta)
         self._basis = np.ascontiguousarray(tensors.BASIS)
+        self._work = (
+            np.empty((n, 11)), np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 3)),
+            np.empty((n, 3, 3)),
+        )  # fmt: skip
         # threads > 1: interpolation and the pair sum run threaded, and so does the
         # spreading above SPREAD_SERIAL_MAX_N, with one grid and one (U, G) buffer
         # per thread (the FFTs use FFTW's threads above FFT_SERIAL_MAX_NODES)
@@ -406,11 +398,10 @@ class FarFieldMobility:
     def _apply_packed(self, y):
         n = self.n
         t0 = time.perf_counter()
-        # every internal array is in grid order (self._perm): memory locality
-        yp = np.ascontiguousarray(y[self._perm])
-        F = np.empty((n, 3))
-        D = np.empty((n, 3, 3))
-        er.sources(yp, self._basis, F, D)
+        # every internal array is in grid order (self._perm): memory locality;
+        # the per-apply arrays are kept on the object (one apply at a time)
+        yp, F, D, U, G = self._work
+        er.sources_permuted(y, self._perm, self._basis, yp, F, D)
         grid = self._rarr
         grid[...] = 0.0
         par = self.threads > 1
@@ -425,8 +416,6 @@ class FarFieldMobility:
         t3 = time.perf_counter()
         self._bwd.execute()
         t4 = time.perf_counter()
-        U = np.empty((n, 3))
-        G = np.empty((n, 3, 3))
         interp = sp.interpolate_parallel if par else sp.interpolate
         interp(grid, *self._stencil, *self._h, self._kappa, self._dV, U, G)
         t5 = time.perf_counter()
@@ -436,11 +425,8 @@ class FarFieldMobility:
             )
         else:
             er.real_space_sum_pre(self._pi, self._pj, self._pd, self._fn, F, D, U, G)
-        outp = np.empty((n, 11))
-        er.outputs(U, G, self._basis, outp)
-        er.add_self(yp, *self.self_terms, outp)
-        out = np.empty((n, 11))
-        out[self._perm] = outp
+        out = np.empty((n, 11))  # outputs, self terms, back to the caller's order
+        er.outputs_self_permuted(U, G, yp, self._basis, *self.self_terms, self._perm, out)
         t6 = time.perf_counter()
         self.timings = {
             "spread": t1 - t0,
