@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import solve_triangular
+from scipy.linalg.lapack import dtrtrs
 
 #: A second Gram–Schmidt pass is made when the first one left less than this
 #: fraction of the vector's norm (Daniel, Gragg, Kaufman & Stewart, Math. Comp.
@@ -27,6 +27,22 @@ def _norm(v) -> float:
     """‖v‖₂ of a 1-D float64 array: what ``np.linalg.norm`` computes for one
     (the square root of ``v.dot(v)``), bitwise, without its Python checks."""
     return math.sqrt(float(v.dot(v)))
+
+
+def _solve_upper(R, g):
+    """R⁻¹ g for the upper triangular R (k, k), a row-major view: the LAPACK
+    call ``scipy.linalg.solve_triangular(R, g)`` makes for it (dtrtrs on Rᵀ as
+    a lower triangle, transposed), so bitwise its result, without its Python
+    wrapper (its checks and look-ups took longer than the k ≤ restart solve).
+    Like it, refuses non-finite input."""
+    if not (np.isfinite(R).all() and np.isfinite(g).all()):
+        raise ValueError("array must not contain infs or NaNs")
+    x, info = dtrtrs(R.T, g, lower=1, trans=1)
+    if info > 0:
+        raise np.linalg.LinAlgError(f"singular matrix: resolution failed at diagonal {info - 1}")
+    if info < 0:
+        raise ValueError(f"illegal value in {-info}-th argument of internal trtrs")
+    return x
 
 
 def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
@@ -98,7 +114,7 @@ def gmres(A, b, *, x0=None, M=None, tol=1e-3, restart=50, maxiter=500):
                 V[j + 1] = w / hn
             if abs(g[j + 1]) <= target or total >= maxiter or breakdown:
                 break
-        y = solve_triangular(H[:k, :k], g[:k])  # upper triangular after the rotations
+        y = _solve_upper(H[:k, :k], g[:k])  # upper triangular after the rotations
         dx = y @ V[:k]
         x = x + (M(dx) if M is not None else dx)
         resid = abs(g[k]) / bnorm
