@@ -81,6 +81,33 @@ def solve_llt(indptr, indices, val, b):
     return y
 
 
+@njit(cache=True)
+def solve_llt_permuted(indptr, indices, val, perm, inv, b):
+    """``solve_llt`` for one right-hand side b (n,) given in the original
+    order: y = b[perm] solved in the factor's order and returned as y[inv],
+    the same operations on the same numbers (bitwise ``IncompleteCholesky.
+    solve``'s gather, solve and scatter), in one call."""
+    n = indptr.shape[0] - 1
+    y = np.empty(n)
+    for i in range(n):
+        y[i] = b[perm[i]]
+    for i in range(n):  # L y = b
+        acc = y[i]
+        for p in range(indptr[i], indptr[i + 1] - 1):
+            acc -= val[p] * y[indices[p]]
+        y[i] = acc / val[indptr[i + 1] - 1]
+    for i in range(n - 1, -1, -1):  # Lᵀ x = y, column-oriented
+        yi = y[i] / val[indptr[i + 1] - 1]
+        y[i] = yi
+        for p in range(indptr[i], indptr[i + 1] - 1):
+            k = indices[p]
+            y[k] -= val[p] * yi
+    out = np.empty(n)
+    for j in range(n):
+        out[j] = y[inv[j]]
+    return out
+
+
 #: right-hand sides per call of ``solve_llt``: a call walks all n rows of its
 #: block, which should stay in cache (n × 16 × 8 bytes: 12.6 MB at N = 16384).
 #: Measured at N = 16384 (6N = 98304 rows): 0.30 ms per column in blocks of

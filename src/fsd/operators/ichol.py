@@ -13,7 +13,13 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-from ..kernels.ichol import COLUMNS_PER_SWEEP, ic0, permuted_lower, solve_llt
+from ..kernels.ichol import (
+    COLUMNS_PER_SWEEP,
+    ic0,
+    permuted_lower,
+    solve_llt,
+    solve_llt_permuted,
+)
 
 
 class FactorizationError(RuntimeError):
@@ -91,6 +97,10 @@ class IncompleteCholesky:
         b = np.asarray(b, dtype=np.float64)
         if b.ndim not in (1, 2) or b.shape[0] != self.n:
             raise ValueError(f"IncompleteCholesky.solve: b must be ({self.n},) or ({self.n}, m)")
+        if b.ndim == 1 and rows is None:  # the preconditioner's case: one kernel call
+            return solve_llt_permuted(
+                self._indptr, self._indices, self._val, self.perm, self._inv, b
+            )
         cols = b[self.perm].reshape(self.n, -1)
         back = self._inv if rows is None else self._inv[rows]
         out = np.empty((len(back), cols.shape[1]))
