@@ -53,14 +53,20 @@ class Box:
     """A periodic box of side lengths ``L`` with Lees–Edwards tilt ``tilt``."""
 
     def __init__(self, L=(1.0, 1.0, 1.0), tilt: float = 0.0, *, wrap: bool = True):
-        L = np.broadcast_to(np.asarray(L, dtype=np.float64), (3,)).copy()
-        if not np.all(np.isfinite(L)) or np.any(L <= 0):
+        if isinstance(L, np.ndarray) and L.shape == (3,) and L.dtype == np.float64:
+            L = L.copy()  # the common case (another box's L), without broadcast_to
+        else:
+            L = np.broadcast_to(np.asarray(L, dtype=np.float64), (3,)).copy()
+        L0, L1, L2 = (float(v) for v in L)
+        if not all(math.isfinite(v) and v > 0 for v in (L0, L1, L2)):
             raise ValueError(f"Box: side lengths must be positive and finite, got {L.tolist()}")
         tilt = float(tilt)
         if not math.isfinite(tilt):
             raise ValueError(f"Box: tilt must be finite, got {tilt}")
         self.L = L
         self.L.setflags(write=False)
+        # np.prod's product, (Lx Ly) Lz, once (volume is asked at every solve)
+        self._volume = L0 * L1 * L2
         # wrap=False keeps an unwrapped tilt (tests compare equivalent lattices)
         self.tilt = self._wrap_tilt(tilt) if wrap else tilt
 
@@ -93,7 +99,7 @@ class Box:
 
     @property
     def volume(self) -> float:
-        return float(np.prod(self.L))
+        return self._volume
 
     @property
     def lattice(self) -> np.ndarray:

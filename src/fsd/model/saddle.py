@@ -40,6 +40,7 @@ at N = 256 to 50 at N = 4096; with the default modes 21 and 24
 from __future__ import annotations
 
 import contextlib
+import functools
 import threading
 import time
 from dataclasses import dataclass
@@ -131,6 +132,14 @@ class PreconditionerFactors:
     Qinv: np.ndarray | None = None
 
 
+@functools.lru_cache(maxsize=8)
+def _ahat_inv(n: int) -> np.ndarray:
+    """1 / tile(SELF_MOBILITY, n), read-only (one per particle number)."""
+    out = 1.0 / np.tile(SELF_MOBILITY, n)
+    out.setflags(write=False)
+    return out
+
+
 class SaddlePointSolver:
     """Build once per configuration, solve for any right-hand side."""
 
@@ -161,7 +170,7 @@ class SaddlePointSolver:
         self.n = n = far.n
         self.size = 17 * n
         self.precondition = precondition
-        self._ahat_inv = 1.0 / np.tile(SELF_MOBILITY, n)
+        self._ahat_inv = _ahat_inv(n)
         #: seconds spent in each stage since construction (far, near, precond)
         self.timings = {"far": 0.0, "near": 0.0, "precond": 0.0}
         self.modes = 0  # long-wave columns in the preconditioner

@@ -584,7 +584,9 @@ class NearField:
         _, lu = _res.interpolants()
         d = np.ascontiguousarray(d, dtype=np.float64)
         r = np.ascontiguousarray(r, dtype=np.float64)
-        nt = numba.get_num_threads()
+        # (numba's thread count is asked only where it matters: the query costs
+        # more than a small product)
+        nt = numba.get_num_threads() if n >= PARALLEL_THRESHOLD else 1
         # threads: when every pair owns its two off-diagonal slots (no pair
         # repeated by images, no particle paired with its own image)
         self.owned_fill = nb == n + 2 * len(r)
@@ -626,7 +628,7 @@ class NearField:
         (``bench/bench_nearfield.py --threads 2``, φ = 0.4: 16.6 → 8.0 ms at
         N = 16384 against scipy's serial product, 1.46 → 0.86 ms at 4096,
         0.40 → 0.31 ms at 1024), else serial, bitwise scipy's product."""
-        if numba.get_num_threads() > 1 and self.n >= PARALLEL_THRESHOLD:
+        if self.n >= PARALLEL_THRESHOLD and numba.get_num_threads() > 1:
             indptr, indices, data = self._blocks[0], self._blocks[1], self._blocks[2]
             out = np.empty(6 * self.n)
             x = np.ascontiguousarray(V, dtype=np.float64).reshape(-1)
