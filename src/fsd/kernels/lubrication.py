@@ -298,8 +298,13 @@ def lubrication_scalars(
 def lubrication_scalars_into(
     s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, out, buf
 ):
-    """``lubrication_scalars`` with the scratch ``buf`` (22,) given (no
-    allocation per pair)."""
+    """``lubrication_scalars`` without allocation per pair.
+
+    ``eval_scalars`` and ``eval_uniform_cubic`` with their results subtracted
+    in one loop over the 22 functions: each entry is the same operations in
+    the same order (bitwise those three loops), with no stores and reloads
+    between them (``buf`` is no longer used; the signature stays).
+    """
     if s >= r_lub:
         for q in range(22):
             out[q] = 0.0
@@ -307,10 +312,48 @@ def lubrication_scalars_into(
     xi = s - 2.0
     if xi < h_min:
         xi = h_min
-    eval_scalars(xi, t_knots, coef, sing, below, below_sing, out)
-    eval_uniform_cubic(2.0 + xi, s0, hs, coef_rinf, buf)
+    t = np.log(xi)
+    L = -t
+    n = t_knots.shape[0]
+    # the R2B∞ spline's interval (eval_uniform_cubic at 2 + xi)
+    x = 2.0 + xi
+    m = coef_rinf.shape[1]
+    ku = int((x - s0) / hs)
+    if ku < 0:
+        ku = 0
+    if ku > m - 1:
+        ku = m - 1
+    du = x - (s0 + ku * hs)
+    if t < t_knots[0]:
+        for q in range(22):
+            v = below[q] + below_sing[q, 0] / xi + below_sing[q, 1] * L
+            v += below_sing[q, 2] * xi * L
+            u = (
+                (coef_rinf[0, ku, q] * du + coef_rinf[1, ku, q]) * du + coef_rinf[2, ku, q]
+            ) * du + coef_rinf[3, ku, q]
+            out[q] = v - u
+        return
+    if t >= t_knots[n - 1]:
+        k = n - 2
+        dt = t_knots[n - 1] - t_knots[n - 2]
+    else:
+        lo = 0
+        hi = n - 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if t_knots[mid] <= t:
+                lo = mid
+            else:
+                hi = mid
+        k = lo
+        dt = t - t_knots[k]
     for q in range(22):
-        out[q] -= buf[q]
+        g = ((coef[0, k, q] * dt + coef[1, k, q]) * dt + coef[2, k, q]) * dt + coef[3, k, q]
+        v = g + sing[q, 0] / xi + sing[q, 1] * L + sing[q, 2] * xi * L
+        u = (
+            (coef_rinf[0, ku, q] * du + coef_rinf[1, ku, q]) * du + coef_rinf[2, ku, q]
+        ) * du + coef_rinf[3, ku, q]
+        out[q] = v - u
 
 
 @njit(cache=True)
