@@ -23,6 +23,7 @@ mobility.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 
@@ -145,6 +146,17 @@ class LongWaveBasis:
         scatter_columns(self._T, self._E, int(m0), int(m1), rows, B)
 
 
+@functools.lru_cache(maxsize=32)  # once per run, not at every preconditioner build
+def _k_bound(density: float, min_eigenvalue: float) -> float:
+    """The k where λ(k) = min_eigenvalue: λ falls monotonically for k < π, so
+    bisection (60 halvings of [1e-9, π], the lower end returned)."""
+    lo, hi = 1e-9, math.pi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if mode_eigenvalue(mid, density) >= min_eigenvalue else (lo, mid)
+    return lo
+
+
 def long_wave_basis(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2) -> LongWaveBasis:
     """The long-wave modes of the periodic mobility, U C Uᵀ.
 
@@ -159,12 +171,7 @@ def long_wave_basis(x, box, *, min_eigenvalue: float = 5.0, nmax: int = 2) -> Lo
     if not min_eigenvalue > 0:
         raise ValueError(f"long_wave_basis: min_eigenvalue must be > 0, got {min_eigenvalue}")
     density = x.shape[0] / box.volume
-    # λ(k) falls monotonically for k < π: bisect for the k where it equals the bound
-    lo, hi = 1e-9, math.pi
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if mode_eigenvalue(mid, density) >= min_eigenvalue else (lo, mid)
-    ks, ns = _wave_indices(box, lo, nmax)
+    ks, ns = _wave_indices(box, _k_bound(density, float(min_eigenvalue)), nmax)
     kk = np.linalg.norm(ks, axis=1)
     coef = 2.0 * INV_ETA * (np.sin(kk) / kk) ** 2 / (box.volume * kk * kk)
     return LongWaveBasis(x, ks, coef, box=box, ns=ns)
