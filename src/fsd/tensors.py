@@ -23,6 +23,8 @@ BASIS.setflags(write=False)
 #: Order of the six independent components in trajectory files ("pair" dim).
 PAIR_COMPONENTS = ("xx", "xy", "xz", "yy", "yz", "zz")
 _PAIR_INDEX = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+_PAIR_ROWS = np.array([a for a, _ in _PAIR_INDEX])
+_PAIR_COLS = np.array([b for _, b in _PAIR_INDEX])
 
 
 def pack(T) -> np.ndarray:
@@ -38,7 +40,7 @@ def unpack(t) -> np.ndarray:
 def to_pairs(T) -> np.ndarray:
     """(..., 3, 3) symmetric -> (..., 6) in the order xx, xy, xz, yy, yz, zz."""
     T = np.asarray(T, dtype=np.float64)
-    return np.stack([T[..., a, b] for a, b in _PAIR_INDEX], axis=-1)
+    return np.ascontiguousarray(T[..., _PAIR_ROWS, _PAIR_COLS])  # one gather, not six + a stack
 
 
 def from_pairs(t) -> np.ndarray:

@@ -48,6 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from ..kernels import saddle as _ks
 from ..kernels.ichol import COLUMNS_PER_SWEEP, bsr_plus_diagonal
 from ..operators.ichol import IncompleteCholesky
 from ..operators.longwave import long_wave_basis
@@ -259,19 +260,25 @@ class SaddlePointSolver:
         t0 = time.perf_counter()
         top = self.far.matvec(lam).reshape(self.n, 11)
         t1 = time.perf_counter()
-        top[:, :6] -= V
-        bottom = lam[:, :6].copy()
+        out = np.empty(self.size)  # [top − (V, 0); lam[:, :6] + R_FU V], one pass
         if self.near is not None:
-            bottom += self.near.apply_FU(V.ravel()).reshape(self.n, 6)
+            _ks.product(top, V, lam, self.near.apply_FU(V.ravel()), out)
+        else:
+            _ks.product_far(top, V, lam, out)
         self.timings["far"] += t1 - t0
         self.timings["near"] += time.perf_counter() - t1
-        return np.concatenate([top.ravel(), bottom.ravel()])
+        return out
 
     def precond(self, r):
         """P⁻¹ r (upper block triangular, see module docstring)."""
         t0 = time.perf_counter()
         r1, r2 = self._split(np.asarray(r, dtype=np.float64))
         y2 = self._schur.solve(r2.ravel()).reshape(self.n, 6)
+        if not self.modes:  # [(r1 + (y2, 0)) Â⁻¹; y2] in one pass
+            out = np.empty(self.size)
+            _ks.block_precond(r1, y2, self._ahat_inv, out)
+            self.timings["precond"] += time.perf_counter() - t0
+            return out
         if self.modes:  # Ŝ⁻¹ r2 = A⁻¹ (r2 + Ũ Q⁻¹ Ũᵀ A⁻¹ r2)
             q = self._Qinv @ self._basis.project(y2[:, :3])
             w = np.zeros((self.n, 6))
