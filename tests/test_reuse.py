@@ -7,7 +7,7 @@ import pytest
 
 from fsd.box import Box
 from fsd.dynamics.kinematics import squirmer_kinematics
-from fsd.model.reuse import PreconditionerReuse, extrapolate
+from fsd.model.reuse import PreconditionerReuse, extrapolate, gain_along, trend_step
 from fsd.model.saddle import SaddlePointSolver
 from fsd.model.solve import rebuild_preconditioner, solve
 from fsd.operators.farfield import FarFieldMobility
@@ -111,3 +111,26 @@ def test_extrapolated_warm_start():
     assert np.allclose(extrapolate(z1, z0, 0.5), [2.5, 2.75])
     assert extrapolate(z1, None, 1.0) is z1
     assert extrapolate(z1, np.zeros(3), 1.0) is z1
+
+
+def test_three_state_trend_is_the_least_squares_line():
+    rng = np.random.default_rng(2)
+    a, b = rng.normal(size=5), rng.normal(size=5)
+    line = lambda t: a + b * t  # noqa: E731
+    # a line is reproduced at any later time, for uneven steps too
+    for t1, t2, h in ((-1.0, -2.0, 1.0), (-0.02, -0.05, 0.01), (-0.3, -0.4, 0.7)):
+        d = trend_step(line(0.0), line(t1), line(t2), t1, t2, h)
+        assert np.allclose(line(0.0) + d, line(h), rtol=0, atol=1e-12)
+    # even steps: the fit at the next time weights the states (4/3, 1/3, -2/3)
+    z, z1, z2 = rng.normal(size=(3, 4))
+    d = trend_step(z, z1, z2, -1.0, -2.0, 1.0)
+    assert np.allclose(z + d, 4 / 3 * z + 1 / 3 * z1 - 2 / 3 * z2, rtol=0, atol=1e-14)
+    # nothing to fit: a missing solution, other sizes, times out of order
+    assert trend_step(z, None, z2, -1.0, -2.0, 1.0) is None
+    assert trend_step(z, z1, np.zeros(3), -1.0, -2.0, 1.0) is None
+    assert trend_step(z, z1, z2, -2.0, -1.0, 1.0) is None
+    assert trend_step(z, z1, z2, -1.0, -2.0, 0.0) is None
+    # the gain: the projection of the new solution's change on the step, in [0, 1]
+    assert gain_along(z + 0.5 * d, z, d) == pytest.approx(0.5)
+    assert gain_along(z - d, z, d) == 0.0 and gain_along(z + 3 * d, z, d) == 1.0
+    assert gain_along(z, z, np.zeros(4)) == 1.0 and gain_along(None, z, d) == 1.0

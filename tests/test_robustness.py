@@ -224,6 +224,9 @@ def test_resume_inside_the_preconditioner_schedule_is_bitwise(tmp_path, integrat
             assert int(z["step"]) == 10
             assert 0 < int(z["reuse_age"]) < driver.PreconditionerReuse().every
             assert z["trend"].size == 17 * cfg["N"] and 0 <= float(z["trend_gain"]) <= 1
+            # and the state before it, for the three-state warm start
+            assert z["trend_older"].size == 17 * cfg["N"]
+            assert float(z["trend_older_time"]) < float(z["trend_time"])
 
     ref, got = interrupted_and_resumed(cfg, tmp_path, 13, at_stop, checkpoint)
     assert seen["builds"] < seen["solves"] / 2  # the preconditioner was kept

@@ -57,6 +57,47 @@ def extrapolate(z, z_before, weight: float, gain: float = 1.0):
     return z + (gain * weight) * (z - z_before)
 
 
+def trend_step(z, z1, z2, tau1: float, tau2: float, h: float):
+    """The step d of the warm start z + gain · d of the next solve, a time h
+    after the solution z, from z and the solutions z1, z2 of the two states
+    before it, at times tau1, tau2 (< 0) relative to z's: the least-squares
+    line through the three (τ, z) evaluated at h, minus z.
+
+    The last solves each carry an error of the order of the GMRES tolerance;
+    the two-point extrapolation z + w (z − z1) adds them up with weights
+    (1 + w, −w), √5 times one error for w = 1, which left the predictor's
+    initial residual at 3–6× the tolerance (N = 128, φ = 0.4, γ̇ = 0.01); the
+    line through three states weights them (4/3, 1/3, −2/3) (√21/3 ≈ 1.5)
+    at the cost of an O(Δt²) bias where the solution curves.  Measured in
+    bench/README.md ("Throughput of a run", 2026-12-21): far-field applies per
+    step 7.85 → 6.4.  None when a solution is missing or the sizes or times
+    do not fit."""
+    if z is None or z1 is None or z2 is None:
+        return None
+    if not (np.shape(z) == np.shape(z1) == np.shape(z2)):
+        return None
+    taus = (0.0, float(tau1), float(tau2))
+    if not all(math.isfinite(t) for t in taus) or not (h > 0.0 and tau2 < tau1 < 0.0):
+        return None
+    mean = sum(taus) / 3.0
+    spread = sum((t - mean) ** 2 for t in taus)
+    c1 = 1.0 / 3.0 + (h - mean) * (taus[1] - mean) / spread
+    c2 = 1.0 / 3.0 + (h - mean) * (taus[2] - mean) / spread
+    # Σ c = 1, so the fit at h minus z is c1 (z1 − z) + c2 (z2 − z)
+    return c1 * (z1 - z) + c2 * (z2 - z)
+
+
+def gain_along(z_new, z, d) -> float:
+    """``extrapolation_gain`` for a step d of ``trend_step``: the projection
+    of z_new − z on d, in [0, 1] (1 when d is zero or missing)."""
+    if z_new is None or d is None or np.shape(z_new) != np.shape(d):
+        return 1.0
+    dd = float(d @ d)
+    if not dd > 0.0:
+        return 1.0
+    return float(min(1.0, max(0.0, float((z_new - z) @ d) / dd)))
+
+
 def extrapolation_gain(z_new, z, z_before, weight: float) -> float:
     """The gain in [0, 1] that would have put ``extrapolate`` closest to the
     solution ``z_new`` of the solve it started: the projection of z_new − z on

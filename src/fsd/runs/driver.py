@@ -113,7 +113,13 @@ from ..dynamics.integrators import (
     rotational_noise,
 )
 from ..dynamics.kinematics import imposed_flow
-from ..model.reuse import PreconditionerReuse, extrapolate, extrapolation_gain
+from ..model.reuse import (
+    PreconditionerReuse,
+    extrapolate,
+    extrapolation_gain,
+    gain_along,
+    trend_step,
+)
 from ..model.saddle import one_blas_thread
 from ..model.solve import SolverError, check_model, rebuild_preconditioner, solve
 from ..operators.farfield import far_cutoff
@@ -360,6 +366,9 @@ class Simulation:
         # predictor's warm start is extrapolated from it with that gain
         # (fsd.model.reuse.extrapolate, extrapolation_gain); in the checkpoint
         self.trend = None
+        # (time, solution) of the state before the trend's: with it the warm
+        # start is the least-squares line through three states (trend_step)
+        self.trend_older = None
         self._z_start = None
         self._gain = None
         # the pair images of every solve (repulsion, far and near field, the
@@ -539,6 +548,8 @@ class Simulation:
         predictor's extrapolated warm start."""
         z = self._z_start
         gain = self._gain if self._gain is not None else 1.0
+        prev = self.trend
+        self.trend_older = None if prev is None or z is None else (prev[0], prev[1])
         self.trend = None if z is None else (state.time, z, gain)
 
     def _unwrap_shift(self, state: State):
@@ -564,10 +575,17 @@ class Simulation:
         new_box = Box(self.L, state.tilt + gd * dt)
         z = self._z_start = self.guess  # the solution at `state`
         self._gain = None
+        d = None
         if self.trend is not None:
             t0, z0, gain = self.trend
-            w = dt / (state.time - t0)
-            self.guess = extrapolate(z, z0, w, gain)
+            if self.trend_older is not None:  # three states: the least-squares line
+                t1, z1 = self.trend_older
+                d = trend_step(z, z0, z1, t0 - state.time, t1 - state.time, dt)
+            if d is not None:
+                self.guess = z + gain * d
+            else:
+                w = dt / (state.time - t0)
+                self.guess = extrapolate(z, z0, w, gain)
         # Euler predictor, wrapped into the box of the predicted time
         xp = state.x + ev["U"] * dt
         self._check_positions(xp, step, t_new)
@@ -575,7 +593,9 @@ class Simulation:
         pp = euler_maruyama(state.x, state.xu, state.p, ev["U"], ev["Omega"], noise, dt)[2]
         pred = State(step, xpw, state.xu, pp, new_box.tilt, state.rng, t_new)
         ev1 = self.evaluate(pred, " in the predictor")
-        if self.trend is not None:  # how far to extrapolate next time
+        if d is not None:  # how far to extrapolate next time
+            self._gain = gain_along(self.guess, z, d)
+        elif self.trend is not None:
             self._gain = extrapolation_gain(self.guess, z, z0, w)
         U1 = ev1["U"] + image_velocity_shift(xp, xpw, gd)
         x, xu, p = heun_corrector(
@@ -856,6 +876,10 @@ class _Runner:
             trend_time=np.float64(np.nan if self.sim.trend is None else self.sim.trend[0]),
             trend=np.zeros(0) if self.sim.trend is None else self.sim.trend[1],
             trend_gain=np.float64(np.nan if self.sim.trend is None else self.sim.trend[2]),
+            trend_older_time=np.float64(
+                np.nan if self.sim.trend_older is None else self.sim.trend_older[0]
+            ),
+            trend_older=np.zeros(0) if self.sim.trend_older is None else self.sim.trend_older[1],
         )
 
     def _load_checkpoint(self, path: Path):
@@ -966,6 +990,9 @@ class _Runner:
             if reuse.get("trend") is not None and reuse["trend"].size:
                 gain = float(reuse["trend_gain"]) if "trend_gain" in reuse else 1.0
                 self.sim.trend = (float(reuse["trend_time"]), reuse["trend"].copy(), gain)
+            older = reuse.get("trend_older")
+            if older is not None and older.size:  # absent in checkpoints made before it
+                self.sim.trend_older = (float(reuse["trend_older_time"]), older.copy())
         else:
             state, box = self._initial()  # may raise before anything is written
             if self.parts.exists():
