@@ -504,7 +504,6 @@ class NearField:
         self.r_lub = float(r_lub)
         self.h_min = float(h_min)
         self._storage = None
-        self._struct_cache = None
         self.update(positions, box, pairs=pairs)
 
     def update(self, positions, box=None, pairs=None) -> NearField:
@@ -573,20 +572,6 @@ class NearField:
             self._storage = store
         return [a[:nb] for a in store]
 
-    def _structure_of(self, n, i, j, keep):
-        """``_structure(n, i, j)`` and the diagonal slots; with ``keep`` the
-        result is kept, and given again while the pairs (i, j) stay the same
-        (a function of n, i and j alone: the pair set within r_lub changes
-        far less often than the operator is updated)."""
-        c = self._struct_cache if keep else None
-        if c is not None and c[0] == n and np.array_equal(c[1], i) and np.array_equal(c[2], j):
-            return c[3]
-        indptr, indices, pii, pij, pji, pjj = _structure(n, i, j)
-        out = (indptr, indices, pii, pij, pji, pjj, _diagonal_slots(indptr, indices))
-        if keep:
-            self._struct_cache = (n, np.array(i), np.array(j), out)
-        return out
-
     def _assemble(self, mask, reuse=False):
         n = self.n
         pl = self.pairs
@@ -594,7 +579,7 @@ class NearField:
             i, j, d, r = pl.i, pl.j, pl.d, pl.r
         else:
             i, j, d, r = pl.i[mask], pl.j[mask], pl.d[mask], pl.r[mask]
-        indptr, indices, pii, pij, pji, pjj, diag = self._structure_of(n, i, j, mask is None)
+        indptr, indices, pii, pij, pji, pjj = _structure(n, i, j)
         nb = indices.shape[0]
         _, lu = _res.interpolants()
         d = np.ascontiguousarray(d, dtype=np.float64)
@@ -612,7 +597,7 @@ class NearField:
             fill(
                 d, r, np.ascontiguousarray(i, dtype=np.int64),
                 np.ascontiguousarray(j, dtype=np.int64), pij, pji,
-                diag, self.h_min, self.r_lub, *lu.args(),
+                _diagonal_slots(indptr, indices), self.h_min, self.r_lub, *lu.args(),
                 _lub.BASIS, dFU, dFE, dSU, dSE,
                 np.empty((nt if self.threaded_fill else 1, n, 11, 11)),
             )  # fmt: skip
