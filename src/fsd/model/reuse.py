@@ -68,9 +68,11 @@ def trend_step(z, z1, z2, tau1: float, tau2: float, h: float):
     (1 + w, −w), √5 times one error for w = 1, which left the predictor's
     initial residual at 3–6× the tolerance (N = 128, φ = 0.4, γ̇ = 0.01); the
     line through three states weights them (4/3, 1/3, −2/3) (√21/3 ≈ 1.5)
-    at the cost of an O(Δt²) bias where the solution curves.  Measured in
-    bench/README.md ("Throughput of a run", 2026-12-21): far-field applies per
-    step 7.85 → 6.4.  None when a solution is missing or the sizes or times
+    at the cost of an O(Δt²) bias where the solution curves.  Measured
+    (bench/throughput.py, bench/README.md, "Throughput of a run",
+    2026-12-21): far-field applies per step 7.85 → 6.0 at N = 128 and
+    7.2 → 6.1 at N = 1024 (shakers, φ = 0.4, γ̇ = 0.01), 9.4 → 8.6 at
+    γ̇ = 1 (t = 3–6).  None when a solution is missing or the sizes or times
     do not fit."""
     if z is None or z1 is None or z2 is None:
         return None
