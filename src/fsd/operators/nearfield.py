@@ -330,6 +330,60 @@ def _bsr_matvec(indptr, indices, data, x, out):
             out[ib * R + a] = acc
 
 
+@njit(cache=True)
+def _bsr_matvec_6(indptr, indices, data, x, out):
+    """``_bsr_matvec`` for blocks of six rows (R_FU, R_FE): the six rows of a
+    block row summed side by side, each in the same order as there (so bitwise
+    the same), which turns one chain of dependent additions into six
+    independent ones; the single chain was the product's bottleneck (its
+    additions wait on each other, not on memory)."""
+    nrow = indptr.shape[0] - 1
+    C = data.shape[2]
+    for ib in range(nrow):
+        a0 = a1 = a2 = a3 = a4 = a5 = 0.0
+        for q in range(indptr[ib], indptr[ib + 1]):
+            c = C * indices[q]
+            for b in range(C):
+                xb = x[c + b]
+                a0 += data[q, 0, b] * xb
+                a1 += data[q, 1, b] * xb
+                a2 += data[q, 2, b] * xb
+                a3 += data[q, 3, b] * xb
+                a4 += data[q, 4, b] * xb
+                a5 += data[q, 5, b] * xb
+        o = 6 * ib
+        out[o] = a0
+        out[o + 1] = a1
+        out[o + 2] = a2
+        out[o + 3] = a3
+        out[o + 4] = a4
+        out[o + 5] = a5
+
+
+@njit(cache=True)
+def _bsr_matvec_5(indptr, indices, data, x, out):
+    """``_bsr_matvec_6`` for blocks of five rows (R_SU, R_SE)."""
+    nrow = indptr.shape[0] - 1
+    C = data.shape[2]
+    for ib in range(nrow):
+        a0 = a1 = a2 = a3 = a4 = 0.0
+        for q in range(indptr[ib], indptr[ib + 1]):
+            c = C * indices[q]
+            for b in range(C):
+                xb = x[c + b]
+                a0 += data[q, 0, b] * xb
+                a1 += data[q, 1, b] * xb
+                a2 += data[q, 2, b] * xb
+                a3 += data[q, 3, b] * xb
+                a4 += data[q, 4, b] * xb
+        o = 5 * ib
+        out[o] = a0
+        out[o + 1] = a1
+        out[o + 2] = a2
+        out[o + 3] = a3
+        out[o + 4] = a4
+
+
 @njit(cache=True, parallel=True)
 def _bsr6_apply_parallel(indptr, indices, data, x, out):
     """out = A x for a BSR matrix of 6×6 blocks (R_FU), threaded over block
@@ -530,7 +584,9 @@ class NearField:
         _, lu = _res.interpolants()
         d = np.ascontiguousarray(d, dtype=np.float64)
         r = np.ascontiguousarray(r, dtype=np.float64)
-        nt = numba.get_num_threads()
+        # (numba's thread count is asked only where it matters: the query costs
+        # more than a small product)
+        nt = numba.get_num_threads() if n >= PARALLEL_THRESHOLD else 1
         # threads: when every pair owns its two off-diagonal slots (no pair
         # repeated by images, no particle paired with its own image)
         self.owned_fill = nb == n + 2 * len(r)
@@ -558,7 +614,13 @@ class NearField:
         indptr, indices = self._blocks[:2]
         out = np.empty(rows * self.n)
         x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
-        _bsr_matvec(indptr, indices, self._blocks[2 + k], x, out)
+        data = self._blocks[2 + k]
+        if rows == 6:
+            _bsr_matvec_6(indptr, indices, data, x, out)
+        elif rows == 5:
+            _bsr_matvec_5(indptr, indices, data, x, out)
+        else:
+            _bsr_matvec(indptr, indices, data, x, out)
         return out
 
     def apply_FU(self, V) -> np.ndarray:
@@ -566,7 +628,7 @@ class NearField:
         (``bench/bench_nearfield.py --threads 2``, φ = 0.4: 16.6 → 8.0 ms at
         N = 16384 against scipy's serial product, 1.46 → 0.86 ms at 4096,
         0.40 → 0.31 ms at 1024), else serial, bitwise scipy's product."""
-        if numba.get_num_threads() > 1 and self.n >= PARALLEL_THRESHOLD:
+        if self.n >= PARALLEL_THRESHOLD and numba.get_num_threads() > 1:
             indptr, indices, data = self._blocks[0], self._blocks[1], self._blocks[2]
             out = np.empty(6 * self.n)
             x = np.ascontiguousarray(V, dtype=np.float64).reshape(-1)
