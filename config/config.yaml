@@ -129,9 +129,9 @@
 # Ran 2026-12-21 (README, "Verdicts of the default run"): 7 of the 8 rest
 # states settle; the sheared runs settle in 9 of 16 at gamma-dot = 0.1, 5 of 16
 # at 0.3, 25 of 32 at 1 and 3.  The orientations turn with the vorticity, so
-# <p_x p_y> swings as sin(gamma-dot t) (period 2 pi/gamma-dot: ~60, ~20, ~6 at
-# 0.1, 0.3, 1; amplitude 0.03-0.05), and a window of one or two periods is a
-# drift.  Next: strain 40 (t = 400, 133.4, 40 at 0.1, 0.3, 1; 48 runs, 2.1
+# <p_x p_y> swings as sin(gamma-dot t) (amplitude 0.03-0.05; its dominant
+# period is 5-6.7 at gamma-dot = 1 and 1.8-2.2 at 3, against 2 pi/gamma-dot =
+# 6.3 and 2.1), and a window of one or two periods is a drift.  Next: strain 40 (t = 400, 133.4, 40 at 0.1, 0.3, 1; 48 runs, 2.1
 # CPU-hours by the cost table).
 rest_from: [d0]  # the shaker figures' rest states: the long rest runs (header)
 description: "default, reduced scale: N = 128 (size scene 128-256), fsd, adaptive heun dt <= 0.025, balanced orientations, the phi = 0.4 decider"
