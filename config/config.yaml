@@ -104,11 +104,12 @@
 #   remeasured table left room for; rule d0_table, fig_d0).  Before they are
 #   in: the packaged table (src/fsd/data/d0/) has phi = 0.4 pullers D0 =
 #   5.2e-3 +- 0.5e-3, so Pe = 2.9 at gamma-dot = 0.015.
-#   Points without a resolved row of their phi take D0 from their t = 40
-#   rest partners (MSD/6t, several times too small: Pe too large by that
-#   factor; column D0_source says which).
-# - the ABPs (t_end = 60, 0.4-4 tau_r), passive spheres (KD phi_m) and the
-#   rest states (Phi_0 against phi, fig:phi-edi0) as before.
+#   Points without a resolved row of their phi take D0 from their rest
+#   partners (column D0_source says which; since 2026-12-20 the partners are
+#   the d0 runs themselves).
+# - the ABPs (t_end = 60, 0.4-4 tau_r), passive spheres (KD phi_m) as
+#   before; the rest states (Phi_0 against phi, fig:phi-edi0) from scene d0
+#   since 2026-12-20 (below).
 #
 # Revision 2026-12-20 (steady rule 2, fsd.analysis.steady.STEADY_RULE).  With
 # the drift test recalibrated (bench/README.md), the runs above were judged
