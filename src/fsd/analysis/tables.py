@@ -201,9 +201,11 @@ def _sphere_frame(d) -> pd.DataFrame:
 
 
 def reduce_series(ds, max_points: int = 2000) -> dict[str, pd.DataFrame]:
-    """Time-series tables of one run: ``samples`` (decimated Φ_int, Φ_ext, Φ_int/Φ_iso,
-    Σ_p,xy and tr Σ_p: the bulk series of :func:`._common.run_steady_state`), and the per-frame ``orientation`` order and, for shakers, the
-    ``frames`` table of the Φ parts (fig:phi-edi0 a and inset)."""
+    """Time-series tables of one run: ``samples`` (decimated Φ_int, Φ_ext,
+    Φ_int/Φ_iso, Σ_p,xy and tr Σ_p: the bulk series of
+    :func:`._common.run_steady_state`), and the per-frame ``orientation``
+    order and, for shakers, the ``frames`` table of the Φ parts (fig:phi-edi0
+    a and inset)."""
     from .orientation import orientation_series
 
     params = run_parameters(ds)
@@ -366,8 +368,9 @@ def add_ensemble_transients(wide: pd.DataFrame, samples: pd.DataFrame) -> pd.Dat
     ``samples``: the merged samples tables (:func:`reduce_series`) of the same
     runs.  For each point with at least :data:`.steady.ENSEMBLE_SEEDS`
     complete seeds, :func:`.steady.ensemble_transient` of the seeds'
-    :data:`ENSEMBLE_SERIES` that every one of them has (cut to the shortest run) gives where the
-    transient of their average ends, and whether it ended; every row of the
+    :data:`ENSEMBLE_SERIES` that every one of them has (cut to the shortest
+    run) gives where the transient of their average ends, and whether it
+    ended; every row of the
     point carries it.  Other rows get NaN (:func:`average_seeds` then needs
     every seed settled).
     """
