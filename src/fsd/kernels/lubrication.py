@@ -225,6 +225,24 @@ def scalars_from_pair_resistance(d_unit, R, basis=None):
     return x[:11], x[11:], res
 
 
+@njit(cache=True, inline="always")
+def _knot_interval(t_knots, t):
+    """(k, t − t_k) of the knot interval [t_k, t_k+1] that holds t ≥ t_0; at or
+    above the last knot the last interval at its right end (g held there)."""
+    n = t_knots.shape[0]
+    if t >= t_knots[n - 1]:
+        return n - 2, t_knots[n - 1] - t_knots[n - 2]
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if t_knots[mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    return lo, t - t_knots[lo]
+
+
 @njit(cache=True)
 def eval_scalars(xi, t_knots, coef, sing, below, below_sing, out):
     """Evaluate the 22 interpolated scalars at gap ``xi`` = s − 2 > 0 into out (22,).
@@ -238,26 +256,12 @@ def eval_scalars(xi, t_knots, coef, sing, below, below_sing, out):
     """
     t = np.log(xi)
     L = -t
-    n = t_knots.shape[0]
     if t < t_knots[0]:
         for q in range(22):
             out[q] = below[q] + below_sing[q, 0] / xi + below_sing[q, 1] * L
             out[q] += below_sing[q, 2] * xi * L
         return
-    if t >= t_knots[n - 1]:
-        k = n - 2
-        dt = t_knots[n - 1] - t_knots[n - 2]
-    else:
-        lo = 0
-        hi = n - 1
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if t_knots[mid] <= t:
-                lo = mid
-            else:
-                hi = mid
-        k = lo
-        dt = t - t_knots[k]
+    k, dt = _knot_interval(t_knots, t)
     for q in range(22):
         g = ((coef[0, k, q] * dt + coef[1, k, q]) * dt + coef[2, k, q]) * dt + coef[3, k, q]
         out[q] = g + sing[q, 0] / xi + sing[q, 1] * L + sing[q, 2] * xi * L
@@ -314,7 +318,6 @@ def lubrication_scalars_into(
         xi = h_min
     t = np.log(xi)
     L = -t
-    n = t_knots.shape[0]
     # the R2B∞ spline's interval (eval_uniform_cubic at 2 + xi)
     x = 2.0 + xi
     m = coef_rinf.shape[1]
@@ -333,20 +336,7 @@ def lubrication_scalars_into(
             ) * du + coef_rinf[3, ku, q]
             out[q] = v - u
         return
-    if t >= t_knots[n - 1]:
-        k = n - 2
-        dt = t_knots[n - 1] - t_knots[n - 2]
-    else:
-        lo = 0
-        hi = n - 1
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if t_knots[mid] <= t:
-                lo = mid
-            else:
-                hi = mid
-        k = lo
-        dt = t - t_knots[k]
+    k, dt = _knot_interval(t_knots, t)
     for q in range(22):
         g = ((coef[0, k, q] * dt + coef[1, k, q]) * dt + coef[2, k, q]) * dt + coef[3, k, q]
         v = g + sing[q, 0] / xi + sing[q, 1] * L + sing[q, 2] * xi * L

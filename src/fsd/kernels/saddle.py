@@ -12,8 +12,10 @@ from numba import njit
 def product(top, V, lam, nv, out):
     """out = [top − (V, 0); lam[:, :6] + nv] for the far-field product top
     (n, 11), velocities V (n, 6), multipliers lam (n, 11) and the near-field
-    product nv (6n,) (``SaddlePointSolver.matvec``)."""
+    product nv (6n,), or lam[:, :6] alone when nv is empty (no near field;
+    ``SaddlePointSolver.matvec``)."""
     n = top.shape[0]
+    near = nv.shape[0] > 0
     for p in range(n):
         o = 11 * p
         for c in range(6):
@@ -23,23 +25,10 @@ def product(top, V, lam, nv, out):
     b = 11 * n
     for p in range(n):
         for c in range(6):
-            out[b + 6 * p + c] = lam[p, c] + nv[6 * p + c]
-
-
-@njit(cache=True)
-def product_far(top, V, lam, out):
-    """``product`` without a near field: the lower part is lam[:, :6]."""
-    n = top.shape[0]
-    for p in range(n):
-        o = 11 * p
-        for c in range(6):
-            out[o + c] = top[p, c] - V[p, c]
-        for c in range(6, 11):
-            out[o + c] = top[p, c]
-    b = 11 * n
-    for p in range(n):
-        for c in range(6):
-            out[b + 6 * p + c] = lam[p, c]
+            if near:
+                out[b + 6 * p + c] = lam[p, c] + nv[6 * p + c]
+            else:
+                out[b + 6 * p + c] = lam[p, c]
 
 
 @njit(cache=True)

@@ -98,6 +98,8 @@ def one_blas_thread():
 SELF_MOBILITY = np.array([1.0] * 3 + [0.75] * 3 + [0.9] * 5)
 #: and the inverse of its force-torque part, per velocity slot
 SELF_RESISTANCE_FU = np.array([1.0] * 3 + [4.0 / 3.0] * 3)
+#: The near-field product of a solve without a near field (``kernels.saddle.product``).
+_NO_NEAR = np.zeros(0)
 
 
 class SolverError(RuntimeError):
@@ -261,10 +263,8 @@ class SaddlePointSolver:
         top = self.far.matvec(lam).reshape(self.n, 11)
         t1 = time.perf_counter()
         out = np.empty(self.size)  # [top − (V, 0); lam[:, :6] + R_FU V], one pass
-        if self.near is not None:
-            _ks.product(top, V, lam, self.near.apply_FU(V.ravel()), out)
-        else:
-            _ks.product_far(top, V, lam, out)
+        nv = self.near.apply_FU(V.ravel()) if self.near is not None else _NO_NEAR
+        _ks.product(top, V, lam, nv, out)
         self.timings["far"] += t1 - t0
         self.timings["near"] += time.perf_counter() - t1
         return out
