@@ -391,22 +391,27 @@ def sources(y, basis, F, D):
         D[p, 0, 2] -= 0.5 * L1
 
 
+@njit(cache=True, inline="always")
+def _output_row(U, G, basis, p, out, k):
+    """Row k of out (.., 11) = packed (U, Ω = ½ ε:G, E = −sym G) of particle p."""
+    for a in range(3):
+        out[k, a] = U[p, a]
+    out[k, 3] = 0.5 * (G[p, 1, 2] - G[p, 2, 1])
+    out[k, 4] = 0.5 * (G[p, 2, 0] - G[p, 0, 2])
+    out[k, 5] = 0.5 * (G[p, 0, 1] - G[p, 1, 0])
+    for m in range(5):
+        s = 0.0
+        for a in range(3):
+            for b in range(3):
+                s += G[p, a, b] * basis[m, a, b]
+        out[k, 6 + m] = -s  # basis symmetric: picks −sym G
+
+
 @njit(cache=True)
 def outputs(U, G, basis, out):
     """(U, G) → packed (U, Ω = ½ ε:G, E = −sym G) into out (N, 11)."""
-    n = U.shape[0]
-    for p in range(n):
-        for a in range(3):
-            out[p, a] = U[p, a]
-        out[p, 3] = 0.5 * (G[p, 1, 2] - G[p, 2, 1])
-        out[p, 4] = 0.5 * (G[p, 2, 0] - G[p, 0, 2])
-        out[p, 5] = 0.5 * (G[p, 0, 1] - G[p, 1, 0])
-        for m in range(5):
-            s = 0.0
-            for a in range(3):
-                for b in range(3):
-                    s += G[p, a, b] * basis[m, a, b]
-            out[p, 6 + m] = -s  # basis symmetric: picks −sym G
+    for p in range(U.shape[0]):
+        _output_row(U, G, basis, p, out, p)
 
 
 @njit(cache=True)
@@ -426,20 +431,14 @@ def outputs_self_permuted(U, G, yp, basis, s_u, s_w, s_e, perm, out):
     """``outputs(U, G, basis, o)``, then ``add_self(yp, s_u, s_w, s_e, o)``,
     then out[perm[p]] = o[p], in one pass and without o (each entry is the
     same two operations in the same order, so bitwise the same)."""
-    n = U.shape[0]
-    for p in range(n):
+    for p in range(U.shape[0]):
         k = perm[p]
+        _output_row(U, G, basis, p, out, k)
         for a in range(3):
-            out[k, a] = U[p, a] + s_u * yp[p, a]
-        out[k, 3] = 0.5 * (G[p, 1, 2] - G[p, 2, 1]) + s_w * yp[p, 3]
-        out[k, 4] = 0.5 * (G[p, 2, 0] - G[p, 0, 2]) + s_w * yp[p, 4]
-        out[k, 5] = 0.5 * (G[p, 0, 1] - G[p, 1, 0]) + s_w * yp[p, 5]
+            out[k, a] += s_u * yp[p, a]
+            out[k, 3 + a] += s_w * yp[p, 3 + a]
         for m in range(5):
-            s = 0.0
-            for a in range(3):
-                for b in range(3):
-                    s += G[p, a, b] * basis[m, a, b]
-            out[k, 6 + m] = -s + s_e * yp[p, 6 + m]
+            out[k, 6 + m] += s_e * yp[p, 6 + m]
 
 
 @njit(cache=True)

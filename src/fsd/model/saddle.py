@@ -279,16 +279,16 @@ class SaddlePointSolver:
             _ks.block_precond(r1, y2, self._ahat_inv, out)
             self.timings["precond"] += time.perf_counter() - t0
             return out
-        if self.modes:  # Ŝ⁻¹ r2 = A⁻¹ (r2 + Ũ Q⁻¹ Ũᵀ A⁻¹ r2)
-            q = self._Qinv @ self._basis.project(y2[:, :3])
-            w = np.zeros((self.n, 6))
-            w[:, :3] = self._basis.expand(q)
-            y2 = y2 + self._schur.solve(w.ravel()).reshape(self.n, 6)
+        # with long-wave modes: Ŝ⁻¹ r2 = A⁻¹ (r2 + Ũ Q⁻¹ Ũᵀ A⁻¹ r2)
+        q = self._Qinv @ self._basis.project(y2[:, :3])
+        w = np.zeros((self.n, 6))
+        w[:, :3] = self._basis.expand(q)
+        y2 = y2 + self._schur.solve(w.ravel()).reshape(self.n, 6)
         t = r1.copy()
         t[:, :6] += y2
         t = t * self._ahat_inv.reshape(self.n, 11)
-        if self.modes:  # Â⁻¹ = D⁻¹ − D⁻¹ U W Uᵀ D⁻¹, D = 1 on the force slots
-            t[:, :3] -= self._basis.expand(self._W @ self._basis.project(t[:, :3]))
+        # Â⁻¹ = D⁻¹ − D⁻¹ U W Uᵀ D⁻¹, D = 1 on the force slots
+        t[:, :3] -= self._basis.expand(self._W @ self._basis.project(t[:, :3]))
         self.timings["precond"] += time.perf_counter() - t0
         return np.concatenate([t.ravel(), y2.ravel()])
 
