@@ -82,6 +82,13 @@ def test_every_pair_and_image_found_in_small_boxes(L, tilt, n):
     if min(L[0], L[2]) < R.R_LUB:  # a1 or a3 is a lattice vector shorter than the cutoff
         assert self_images > 0
     assert np.allclose(nf.dense(), ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+    # the solve's products from the pair form (self images, repeated images)
+    z = np.random.default_rng(n).normal(size=(n, 11))
+    F, S = nf.apply_matrix_free(z[:, :6], z[:, 6:])
+    want = (ref @ z.ravel()).reshape(n, 11)
+    scale = np.abs(ref).max() * np.abs(z).max()
+    assert np.abs(F - want[:, :6]).max() <= 1e-13 * scale
+    assert np.abs(S - want[:, 6:]).max() <= 1e-13 * scale
 
 
 def test_isolated_pair_block_placement():
@@ -235,7 +242,7 @@ def test_update_reuses_storage_and_matches_fresh_build():
     box2 = box.advanced(0.3)
     nf.update(y, box2)
     fresh = NearField(y, box2)
-    assert np.shares_memory(nf.R_FU.data, nf._storage[0])
+    assert np.shares_memory(nf._form[3], nf._storage["pairs"][0])
     assert np.array_equal(nf.dense(), fresh.dense())
     # fewer particles, then more than the storage holds
     nf.update(y[:10])
@@ -271,10 +278,10 @@ def test_anchor9_extensional_axis_pair_separates_slower_than_affine():
 
 
 def test_threaded_fill_matches_the_serial_one_and_leaves_no_stale_blocks():
-    """From N = 1024 on two threads each pair writes its own off-diagonal slots
-    and the diagonal parts go through per-thread sums, with no zeroing of the
-    reused storage: the operator must equal the serial build exactly (to
-    rounding), also after an update to another configuration."""
+    """From N = 1024 on two threads each thread stores its share of the pairs
+    and sums their diagonal parts on its own, with no zeroing of the reused
+    storage: the operator must equal the serial build (to rounding), also
+    after an update to another configuration."""
     import numba
 
     from fsd.runs.packing import random_packing
@@ -311,21 +318,21 @@ def test_threaded_fill_matches_the_serial_one_and_leaves_no_stale_blocks():
 
 def test_threaded_R_FU_product_matches_scipy(monkeypatch):
     """The per-iteration product R_FU V of the saddle-point solve: on two
-    threads from N = 1024 (numba kernel over block rows), below it and on one
-    thread scipy's; both equal scipy's BSR product to rounding."""
+    threads from N = 1024 (per-thread sums over the pairs), below it serial;
+    both equal scipy's BSR product to rounding."""
     import numba
 
     from fsd.operators import nearfield as nfmod
     from fsd.runs.packing import random_packing
 
     calls = []
-    kernel = nfmod._bsr6_apply_parallel
+    kernel = nfmod._pair_matvec_parallel
 
     def counting(*a):
         calls.append(1)
         return kernel(*a)
 
-    monkeypatch.setattr(nfmod, "_bsr6_apply_parallel", counting)
+    monkeypatch.setattr(nfmod, "_pair_matvec_parallel", counting)
     before = numba.get_num_threads()
     try:
         numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
@@ -357,11 +364,11 @@ def test_a_wider_pair_list_gives_the_same_operator():
     assert len(narrow.pairs) == len(own.pairs)  # searched again at r_lub
 
 
-def test_owned_fill_is_the_general_fill_bitwise():
-    """On one thread, pairs that own their off-diagonal slots are filled without
-    zeroing the reused storage (``_fill_blocks_owned``): the operator must be
-    bitwise that of the general fill (``_fill_blocks`` into zeroed blocks),
-    also after an update to another configuration (no stale blocks)."""
+def test_fill_split_over_threads_is_the_serial_fill():
+    """The threaded fill's split of the pairs into chunks with per-chunk
+    diagonal sums (run here on however many threads numba has, with three
+    chunks) gives the serial fill's operator to rounding; the serial fill into
+    reused storage is bitwise a fresh one."""
     import numba
 
     from fsd.kernels import lubrication as lub
@@ -376,35 +383,30 @@ def test_owned_fill_is_the_general_fill_bitwise():
     try:
         numba.set_num_threads(1)
         nf = NearField(x, box)
-        assert nf.owned_fill and not nf.threaded_fill
+        assert not nf.threaded_fill
         nf.update(y, box)  # storage of x reused, not zeroed
+        fresh = NearField(y, box)
     finally:
         numba.set_num_threads(before)
+    for a, b in zip(nf._form[1:], fresh._form[1:]):
+        assert np.array_equal(a, b)
     pl = nf.pairs
-    indptr, indices, pii, pij, pji, pjj = nfmod._structure(256, pl.i, pl.j)
-    blocks = [np.zeros((indices.shape[0],) + s) for s in ((6, 6), (6, 5), (5, 6), (5, 5))]
+    form = nf._form
+    split = [np.full_like(g, np.nan) for g in form[3:]]
     _, lu = resistance.interpolants()
-    nfmod._fill_blocks(
-        pl.d, pl.r, pii, pij, pji, pjj, nf.h_min, nf.r_lub, *lu.args(), lub.BASIS, *blocks
-    )
-    for m, g in zip((nf.R_FU, nf.R_FE, nf.R_SU, nf.R_SE), blocks):
-        assert np.array_equal(m.indices, indices) and np.array_equal(m.indptr, indptr)
-        assert np.array_equal(m.data, g)
-    # the threaded fill's split into three chunks of pairs (run here on however
-    # many threads numba has): the same operator to rounding
-    split = [np.full_like(g, np.nan) for g in blocks]
-    nfmod._fill_blocks_parallel(
-        pl.d, pl.r, pl.i, pl.j, pij, pji, nfmod._diagonal_slots(indptr, indices), nf.h_min,
-        nf.r_lub, *lu.args(), lub.BASIS, *split, np.empty((3, 256, 11, 11)),
+    nfmod._fill_pairs_parallel(
+        pl.d, pl.r, form[1], form[2], nf.h_min, nf.r_lub, *lu.args(), lub.BASIS, *split,
+        np.empty((3, 256, 11, 11)),
     )  # fmt: skip
-    for m, g in zip(split, blocks):
+    for m, g in zip(split, form[3:]):
         assert np.abs(m - g).max() <= 1e-13 * np.abs(g).max()
 
 
-def test_numba_products_are_scipys_bitwise():
-    """The solve's products R_FU V, R_FE E, R_SU V, R_SE E go through a numba
-    kernel in scipy's summation order: bitwise scipy's BSR products (on one
-    thread, below the threaded R_FU), also after an update."""
+def test_pair_form_products_are_the_bsr_products():
+    """The solve's products R_FU V, R_FE E, R_SU V, R_SE E from the pair form
+    (each block read once, block (j, i) as the transpose of (i, j)) equal
+    scipy's products with the BSR matrices scattered from it (to rounding),
+    also after an update; a vector of the wrong length is refused."""
     import numba
 
     from fsd.runs.packing import random_packing
@@ -424,6 +426,8 @@ def test_numba_products_are_scipys_bitwise():
             ref = (nf.R_FU @ V, nf.R_FE @ E, nf.R_SU @ V, nf.R_SE @ E)
             for g, r in zip(got, ref):
                 assert g.shape == r.shape
-                assert np.array_equal(g, r)
+                assert np.abs(g - r).max() <= 1e-13 * np.abs(r).max()
+        with pytest.raises(ValueError, match="expected a vector of 640"):
+            nf.apply_FE(V)
     finally:
         numba.set_num_threads(before)

@@ -9,14 +9,22 @@ diagonal block: the listed image pair (i, i + n) contributes its (1, 1) and
 (1, 2) parts, and the unlisted mirror pair (i − n, i) its (2, 1) and (2, 2) parts.
 
 Convention (§6): rows (−F^H, −L^H, −S^H), columns (U − U∞, Ω − Ω∞, −E∞), per
-particle [translation (3), rotation (3), strain (5 packed)].  The four blocks
-are stored as scipy BSR matrices:
+particle [translation (3), rotation (3), strain (5 packed)].  The four parts
 
-- ``R_FU`` (6N × 6N), ``R_FE`` (6N × 5N), ``R_SU`` (5N × 6N), ``R_SE`` (5N × 5N),
+- ``R_FU`` (6N × 6N), ``R_FE`` (6N × 5N), ``R_SU`` (5N × 6N), ``R_SE`` (5N × 5N)
 
-with R_SU = R_FEᵀ and R_FU, R_SE symmetric (the packing is orthonormal, so the
-transpose is the stresslet contraction).  scipy's BSR product was measured
-against a numba matrix-free product in ``bench/bench_nearfield.py``; BSR is used.
+have R_SU = R_FEᵀ and R_FU, R_SE symmetric (the packing is orthonormal, so the
+transpose is the stresslet contraction), and the (2, 1) part of a pair block
+is the transpose of its (1, 2) part exactly.  So the operator is kept in pair
+form: per pair p its block (i_p, j_p) (11 × 11, split into the four parts),
+and per particle its diagonal block.  The fill then writes each pair's numbers
+once, in pair order, and a product reads them once (``_pair_matvec``: block
+(j_p, i_p) is the stored block transposed).  Measured at N = 1024, φ = 0.4,
+one thread (2026-12-21, loaded machine): the writes of the fill were 6.8–8.7
+ms into BSR slots (two slots per pair, scattered) against 1.3–2.0 ms in pair
+order.  The scipy BSR matrices (``R_FU`` …) are made from the pair form when
+asked for (``_scatter_bsr``), for tests, dense forms and the preconditioner's
+near-contact R_FU (``close_FU_blocks``).
 """
 
 from __future__ import annotations
@@ -34,20 +42,11 @@ R_PRECOND = 2.1
 #: From this N the blocks are filled, and R_FU V is applied, on numba's threads
 #: (when it has more than one).
 PARALLEL_THRESHOLD = 1024
-
-
-@njit(cache=True, inline="always")  # in the per-pair loops
-def _pair_block(
-    p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B, sc, blk, du
-):
-    """The 22×22 lubrication block of pair p into blk (sc, du: scratch)."""
-    s = r[p]
-    for k in range(3):
-        du[k] = d[p, k] / s
-    _lub.lubrication_scalars(
-        s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, sc
-    )
-    _lub.pair_resistance_fast(du, sc, B, blk)
+#: (rows, columns) of a particle's part of R_FU, R_FE, R_SU, R_SE
+_SHAPES = ((6, 6), (6, 5), (5, 6), (5, 5))
+#: the part whose stored block, transposed, is block (j, i) of part k:
+#: R_FU and R_SE are symmetric, R_SU = R_FEᵀ
+_TRANSPOSED = (0, 2, 1, 3)
 
 
 @njit(cache=True, inline="always")  # in the per-pair loops
@@ -65,53 +64,6 @@ def _pair_half(
         s, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, sc, w22
     )
     _lub.pair_resistance_half_into(du, sc, B, h, bd, pdd, ed, hY, bb)
-
-
-@njit(cache=True, inline="always")  # in the per-pair loops
-def _set_half_both(h, q, qf, dFU, dFE, dSU, dSE):
-    """Write the 11×11 part h into block slot q, and into slot qf with its
-    entries odd in d negated (rows or columns 0–2 against the rest: the (2, ·)
-    parts), in loops over the sub-blocks of one parity each (no branch per
-    entry)."""
-    for a in range(3):
-        for b in range(3):
-            v = h[a, b]
-            dFU[q, a, b] = v
-            dFU[qf, a, b] = v
-        for b in range(3, 6):
-            v = h[a, b]
-            dFU[q, a, b] = v
-            dFU[qf, a, b] = -v
-        for b in range(5):
-            v = h[a, 6 + b]
-            dFE[q, a, b] = v
-            dFE[qf, a, b] = -v
-    for a in range(3, 6):
-        for b in range(3):
-            v = h[a, b]
-            dFU[q, a, b] = v
-            dFU[qf, a, b] = -v
-        for b in range(3, 6):
-            v = h[a, b]
-            dFU[q, a, b] = v
-            dFU[qf, a, b] = v
-        for b in range(5):
-            v = h[a, 6 + b]
-            dFE[q, a, b] = v
-            dFE[qf, a, b] = v
-    for a in range(5):
-        for b in range(3):
-            v = h[6 + a, b]
-            dSU[q, a, b] = v
-            dSU[qf, a, b] = -v
-        for b in range(3, 6):
-            v = h[6 + a, b]
-            dSU[q, a, b] = v
-            dSU[qf, a, b] = v
-        for b in range(5):
-            v = h[6 + a, 6 + b]
-            dSE[q, a, b] = v
-            dSE[qf, a, b] = v
 
 
 @njit(cache=True, inline="always")  # in the per-pair loops
@@ -139,87 +91,28 @@ def _add_diagonal_parts(h0, A, a, b):
 
 
 @njit(cache=True, inline="always")  # in the per-pair loops
-def _add_part(blk, ro, co, q, dFU, dFE, dSU, dSE):
-    """Add the 11×11 part (ro, co) of blk to block slot q."""
+def _store_pair(h1, p, pFU, pFE, pSU, pSE):
+    """Pair p's block (i_p, j_p), the 11×11 part h1, into its row of the four
+    pair arrays (written in pair order: one sequential stream each)."""
     for a in range(6):
         for b in range(6):
-            dFU[q, a, b] += blk[ro + a, co + b]
+            pFU[p, a, b] = h1[a, b]
         for b in range(5):
-            dFE[q, a, b] += blk[ro + a, co + 6 + b]
+            pFE[p, a, b] = h1[a, 6 + b]
     for a in range(5):
         for b in range(6):
-            dSU[q, a, b] += blk[ro + 6 + a, co + b]
+            pSU[p, a, b] = h1[6 + a, b]
         for b in range(5):
-            dSE[q, a, b] += blk[ro + 6 + a, co + 6 + b]
-
-
-@njit(cache=True, inline="always")  # in the per-pair loops
-def _set_part(blk, ro, co, q, dFU, dFE, dSU, dSE):
-    """Write the 11×11 part (ro, co) of blk into block slot q."""
-    for a in range(6):
-        for b in range(6):
-            dFU[q, a, b] = blk[ro + a, co + b]
-        for b in range(5):
-            dFE[q, a, b] = blk[ro + a, co + 6 + b]
-    for a in range(5):
-        for b in range(6):
-            dSU[q, a, b] = blk[ro + 6 + a, co + b]
-        for b in range(5):
-            dSE[q, a, b] = blk[ro + 6 + a, co + 6 + b]
-
-
-@njit(cache=True)
-def _fill_blocks(
-    d,
-    r,
-    pos_ii,
-    pos_ij,
-    pos_ji,
-    pos_jj,
-    h_min,
-    r_lub,
-    t_knots,
-    coef,
-    sing,
-    below,
-    below_sing,
-    s0,
-    hs,
-    coef_rinf,
-    B,
-    dFU,
-    dFE,
-    dSU,
-    dSE,
-):
-    """Accumulate the 22×22 lubrication block of every pair into the block arrays."""
-    sc = np.empty(22)
-    blk = np.empty((22, 22))
-    du = np.empty(3)
-    for p in range(r.shape[0]):
-        _pair_block(
-            p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf,
-            B, sc, blk, du,
-        )  # fmt: skip
-        for part in range(4):  # one loop body, not four inlined copies
-            if part == 0:
-                q, ro, co = pos_ii[p], 0, 0
-            elif part == 1:
-                q, ro, co = pos_ij[p], 0, 11
-            elif part == 2:
-                q, ro, co = pos_ji[p], 11, 0
-            else:
-                q, ro, co = pos_jj[p], 11, 11
-            _add_part(blk, ro, co, q, dFU, dFE, dSU, dSE)
+            pSE[p, a, b] = h1[6 + a, 6 + b]
 
 
 @njit(cache=True, inline="always")  # in the fills below
-def _fill_owned(
-    p0, p1, d, r, i, j, pos_ij, pos_ji, h_min, r_lub, t_knots, coef, sing, below, below_sing,
-    s0, hs, coef_rinf, B, dFU, dFE, dSU, dSE, A,
+def _fill_range(
+    p0, p1, d, r, i, j, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf,
+    B, pFU, pFE, pSU, pSE, A,
 ):  # fmt: skip
-    """Pairs p0 … p1 − 1: their off-diagonal slots written, their diagonal parts
-    summed into A (n, 11, 11)."""
+    """Pairs p0 … p1 − 1: their off-diagonal blocks stored, their diagonal
+    parts summed into A (n, 11, 11)."""
     sc = np.empty(22)
     h = np.empty((2, 11, 11))
     du = np.empty(3)
@@ -235,62 +128,81 @@ def _fill_owned(
             p, d, r, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs,
             coef_rinf, B, sc, h, du, w22, bd, pdd, ed, hY, bb,
         )  # fmt: skip
-        _set_half_both(h[1], pos_ij[p], pos_ji[p], dFU, dFE, dSU, dSE)
+        _store_pair(h[1], p, pFU, pFE, pSU, pSE)
         _add_diagonal_parts(h[0], A, i[p], j[p])
 
 
 @njit(cache=True, inline="always")  # in the fills below
-def _set_diagonal(k, diag, acc, dFU, dFE, dSU, dSE):
-    """Diagonal slot of particle k: the sum of the acc[t, k]."""
+def _store_diagonal(k, acc, DFU, DFE, DSU, DSE):
+    """Diagonal block of particle k: the sum of the acc[t, k] over t."""
     tot = np.zeros((11, 11))
     for t in range(acc.shape[0]):
         for u in range(11):
             for v in range(11):
                 tot[u, v] += acc[t, k, u, v]
-    _set_part(tot, 0, 0, diag[k], dFU, dFE, dSU, dSE)
+    _store_pair(tot, k, DFU, DFE, DSU, DSE)
 
 
 @njit(cache=True)
-def _fill_blocks_owned(
-    d, r, i, j, pos_ij, pos_ji, diag, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0,
-    hs, coef_rinf, B, dFU, dFE, dSU, dSE, acc,
+def _fill_pairs(
+    d, r, i, j, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B,
+    pFU, pFE, pSU, pSE, DFU, DFE, DSU, DSE, acc,
 ):  # fmt: skip
-    """``_fill_blocks`` for pairs that each own their two off-diagonal slots (no
-    repeated images, no self pairs), serial: those slots are written, the
-    diagonal parts summed into acc[0] (n, 11, 11) and then written.  Every slot
-    is written, so the block arrays need no zeroing; the sums are those of
-    ``_fill_blocks`` in the same order (bitwise the same operator), and only
-    the (1, ·) parts of each pair block are computed (``lubrication.
-    pair_resistance_half``; the (2, ·) parts are their exact sign flips).
-    Measured (N = 1024, φ = 0.4, one thread, 2026-12-18, loaded machine): 28–30 ms
-    against 38–41 ms with the zeroing, the full blocks and the scattered sums of
-    ``_fill_blocks``."""
-    _fill_owned(
-        0, r.shape[0], d, r, i, j, pos_ij, pos_ji, h_min, r_lub, t_knots, coef, sing, below,
-        below_sing, s0, hs, coef_rinf, B, dFU, dFE, dSU, dSE, acc[0],
+    """The operator in pair form, serial: pair p's block (i_p, j_p) into row p
+    of pFU … pSE, the diagonal blocks into DFU … DSE (n, ·, ·), through
+    acc[0] (n, 11, 11).  Only the (1, ·) parts of each pair block are
+    computed (``lubrication.pair_resistance_half``): the (2, 2) part is the
+    (1, 1) part with its entries odd in d negated, and the block (j_p, i_p)
+    is the transpose of (i_p, j_p) exactly, so it is not stored.  Every row is
+    written: the reused storage needs no zeroing."""
+    _fill_range(
+        0, r.shape[0], d, r, i, j, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs,
+        coef_rinf, B, pFU, pFE, pSU, pSE, acc[0],
     )  # fmt: skip
-    for k in range(diag.shape[0]):
-        _set_diagonal(k, diag, acc, dFU, dFE, dSU, dSE)
+    for k in range(DFU.shape[0]):
+        _store_diagonal(k, acc, DFU, DFE, DSU, DSE)
 
 
 @njit(cache=True, parallel=True)
-def _fill_blocks_parallel(
-    d, r, i, j, pos_ij, pos_ji, diag, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0,
-    hs, coef_rinf, B, dFU, dFE, dSU, dSE, acc,
+def _fill_pairs_parallel(
+    d, r, i, j, h_min, r_lub, t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B,
+    pFU, pFE, pSU, pSE, DFU, DFE, DSU, DSE, acc,
 ):  # fmt: skip
-    """``_fill_blocks_owned`` on threads: each thread sums its pairs' diagonal
-    parts into its own acc[t] (n, 11, 11), and a pass over particles adds the
-    acc[t] into the diagonal slots ``diag``."""
+    """``_fill_pairs`` on threads: each thread stores its share of the pairs
+    and sums their diagonal parts into its own acc[t] (n, 11, 11); a pass over
+    particles adds the acc[t] into the diagonal blocks."""
     nt = acc.shape[0]
     npairs = r.shape[0]
     for t in prange(nt):
-        _fill_owned(
-            t * npairs // nt, (t + 1) * npairs // nt, d, r, i, j, pos_ij, pos_ji, h_min, r_lub,
-            t_knots, coef, sing, below, below_sing, s0, hs, coef_rinf, B, dFU, dFE, dSU, dSE,
-            acc[t],
+        _fill_range(
+            t * npairs // nt, (t + 1) * npairs // nt, d, r, i, j, h_min, r_lub, t_knots, coef,
+            sing, below, below_sing, s0, hs, coef_rinf, B, pFU, pFE, pSU, pSE, acc[t],
         )  # fmt: skip
-    for k in prange(diag.shape[0]):
-        _set_diagonal(k, diag, acc, dFU, dFE, dSU, dSE)
+    for k in prange(DFU.shape[0]):
+        _store_diagonal(k, acc, DFU, DFE, DSU, DSE)
+
+
+@njit(cache=True)
+def _scatter_bsr(pij, pji, diag, A, At, D, data):
+    """One of the four blocks of the operator as BSR data (nb, R, C), from the
+    pair form: D (n, R, C) into the diagonal slots, pair p's A[p] (R, C) into
+    slot pij[p] and At[p]ᵀ into slot pji[p] (added: repeated images of a pair,
+    and a particle's pairs with its own images, share slots)."""
+    data[:] = 0.0
+    R = data.shape[1]
+    C = data.shape[2]
+    for k in range(D.shape[0]):
+        q = diag[k]
+        for a in range(R):
+            for b in range(C):
+                data[q, a, b] += D[k, a, b]
+    for p in range(pij.shape[0]):
+        q = pij[p]
+        qt = pji[p]
+        for a in range(R):
+            for b in range(C):
+                data[q, a, b] += A[p, a, b]
+                data[qt, a, b] += At[p, b, a]
 
 
 @njit(cache=True)
@@ -311,97 +223,82 @@ def _scipy_index(indptr, indices):
     return indptr, indices
 
 
-@njit(cache=True)
-def _bsr_matvec(indptr, indices, data, x, out):
-    """out = A x for a BSR matrix, each entry summed from zero block by block
-    and column by column: the order of scipy's ``bsr_matvec``, so the product
-    is bitwise scipy's (``tests/test_nearfield.py``), without the Python of
-    scipy's ``@`` (its checks cost more than the product at N = 128)."""
-    nrow = indptr.shape[0] - 1
-    R = data.shape[1]
-    C = data.shape[2]
-    for ib in range(nrow):
+@njit(cache=True, inline="always")  # in the products below
+def _diagonal_product(D, x, out, k0, k1, R, C):
+    """out[k] = D[k] x[k] for the particles k0 … k1 − 1 (D (n, R, C); R and C
+    are constants at every call, so the loops unroll)."""
+    for k in range(k0, k1):
         for a in range(R):
-            acc = 0.0
-            for q in range(indptr[ib], indptr[ib + 1]):
-                c = C * indices[q]
-                for b in range(C):
-                    acc += data[q, a, b] * x[c + b]
-            out[ib * R + a] = acc
+            s = 0.0
+            for b in range(C):
+                s += D[k, a, b] * x[C * k + b]
+            out[R * k + a] = s
+
+
+@njit(cache=True, inline="always")  # in the products below
+def _pairs_product(i, j, A, At, x, out, p0, p1, R, C):
+    """out += the pairs' part of the product for the pairs p0 … p1 − 1: block
+    (i_p, j_p) is A[p] (R, C), block (j_p, i_p) is At[p]ᵀ (At (P, C, R))."""
+    for p in range(p0, p1):
+        ci = C * i[p]
+        cj = C * j[p]
+        ri = R * i[p]
+        rj = R * j[p]
+        for a in range(R):
+            s = 0.0
+            t = 0.0
+            for b in range(C):
+                s += A[p, a, b] * x[cj + b]
+            for b in range(C):
+                t += At[p, b, a] * x[ci + b]
+            out[ri + a] += s
+            out[rj + a] += t
 
 
 @njit(cache=True)
-def _bsr_matvec_6(indptr, indices, data, x, out):
-    """``_bsr_matvec`` for blocks of six rows (R_FU, R_FE): the six rows of a
-    block row summed side by side, each in the same order as there (so bitwise
-    the same), which turns one chain of dependent additions into six
-    independent ones; the single chain was the product's bottleneck (its
-    additions wait on each other, not on memory)."""
-    nrow = indptr.shape[0] - 1
-    C = data.shape[2]
-    for ib in range(nrow):
-        a0 = a1 = a2 = a3 = a4 = a5 = 0.0
-        for q in range(indptr[ib], indptr[ib + 1]):
-            c = C * indices[q]
-            for b in range(C):
-                xb = x[c + b]
-                a0 += data[q, 0, b] * xb
-                a1 += data[q, 1, b] * xb
-                a2 += data[q, 2, b] * xb
-                a3 += data[q, 3, b] * xb
-                a4 += data[q, 4, b] * xb
-                a5 += data[q, 5, b] * xb
-        o = 6 * ib
-        out[o] = a0
-        out[o + 1] = a1
-        out[o + 2] = a2
-        out[o + 3] = a3
-        out[o + 4] = a4
-        out[o + 5] = a5
-
-
-@njit(cache=True)
-def _bsr_matvec_5(indptr, indices, data, x, out):
-    """``_bsr_matvec_6`` for blocks of five rows (R_SU, R_SE)."""
-    nrow = indptr.shape[0] - 1
-    C = data.shape[2]
-    for ib in range(nrow):
-        a0 = a1 = a2 = a3 = a4 = 0.0
-        for q in range(indptr[ib], indptr[ib + 1]):
-            c = C * indices[q]
-            for b in range(C):
-                xb = x[c + b]
-                a0 += data[q, 0, b] * xb
-                a1 += data[q, 1, b] * xb
-                a2 += data[q, 2, b] * xb
-                a3 += data[q, 3, b] * xb
-                a4 += data[q, 4, b] * xb
-        o = 5 * ib
-        out[o] = a0
-        out[o + 1] = a1
-        out[o + 2] = a2
-        out[o + 3] = a3
-        out[o + 4] = a4
+def _pair_matvec(i, j, A, At, D, x, out):
+    """out = M x for one of the four parts M of the operator in pair form
+    (``_fill_pairs``): the diagonal blocks D, then every pair's two blocks;
+    each stored block is read once, in pair order.  One compiled body per
+    block shape, with the shape as constants (the loops with run-time bounds
+    took 2.5–3× as long at N = 1024)."""
+    R = D.shape[1]
+    C = D.shape[2]
+    n = D.shape[0]
+    P = i.shape[0]
+    if R == 6 and C == 6:
+        _diagonal_product(D, x, out, 0, n, 6, 6)
+        _pairs_product(i, j, A, At, x, out, 0, P, 6, 6)
+    elif R == 6 and C == 5:
+        _diagonal_product(D, x, out, 0, n, 6, 5)
+        _pairs_product(i, j, A, At, x, out, 0, P, 6, 5)
+    elif R == 5 and C == 6:
+        _diagonal_product(D, x, out, 0, n, 5, 6)
+        _pairs_product(i, j, A, At, x, out, 0, P, 5, 6)
+    else:
+        _diagonal_product(D, x, out, 0, n, 5, 5)
+        _pairs_product(i, j, A, At, x, out, 0, P, 5, 5)
 
 
 @njit(cache=True, parallel=True)
-def _bsr6_apply_parallel(indptr, indices, data, x, out):
-    """out = A x for a BSR matrix of 6×6 blocks (R_FU), threaded over block
-    rows; each row sums into its own six slots.  The fixed block size and the
-    per-row sums are what make it pay: a version with run-time block sizes
-    that added into ``out`` took 13.4 ms at N = 16384 against 8.3 ms."""
-    nrow = indptr.shape[0] - 1
-    for ib in prange(nrow):
-        acc = np.zeros(6)
-        for q in range(indptr[ib], indptr[ib + 1]):
-            c = 6 * indices[q]
-            for a in range(6):
-                s = 0.0
-                for b in range(6):
-                    s += data[q, a, b] * x[c + b]
-                acc[a] += s
-        for a in range(6):
-            out[6 * ib + a] = acc[a]
+def _pair_matvec_parallel(i, j, A, At, D, x, out, buf):
+    """``_pair_matvec`` of R_FU (6 × 6 blocks) on threads: thread t sums its
+    share of the pairs into its own buf[t] (6 n), and a pass over particles
+    adds the buf[t] to the diagonal product (deterministic for a given thread
+    count)."""
+    nt = buf.shape[0]
+    npairs = i.shape[0]
+    n = D.shape[0]
+    for t in prange(nt):
+        buf[t, :] = 0.0
+        _pairs_product(i, j, A, At, x, buf[t], t * npairs // nt, (t + 1) * npairs // nt, 6, 6)
+    for c in prange(nt):
+        k0 = c * n // nt
+        k1 = (c + 1) * n // nt
+        _diagonal_product(D, x, out, k0, k1, 6, 6)
+        for t in range(nt):
+            for m in range(6 * k0, 6 * k1):
+                out[m] += buf[t, m]
 
 
 @njit(cache=True)
@@ -488,9 +385,8 @@ class NearField:
     value at h_min).  ``pairs`` is the ``Box.pairs`` list used.
 
     ``update(positions, box)`` rebuilds the operator for a new configuration
-    and reuses the block storage (first-touch page faults of the ~200 MB at
-    N = 8192 otherwise cost more than the assembly): matrices taken from the
-    object before an update are overwritten by it.
+    and reuses the storage of the pair form (first-touch page faults of a new
+    allocation cost more than the assembly at large N).
     """
 
     def __init__(
@@ -503,7 +399,7 @@ class NearField:
             raise ValueError(f"NearField: h_min must be > 0, got {h_min}")
         self.r_lub = float(r_lub)
         self.h_min = float(h_min)
-        self._storage = None
+        self._storage = {}
         self.update(positions, box, pairs=pairs)
 
     def update(self, positions, box=None, pairs=None) -> NearField:
@@ -522,17 +418,12 @@ class NearField:
         else:
             self.pairs = self.box.pairs(x, self.r_lub)
         self.min_distance = float(self.pairs.r.min()) if len(self.pairs) else np.inf
-        self._blocks = self._assemble(None, reuse=True)
+        self._form = self._pair_form(None, reuse=True)
         self._matrices = None
         return self
 
-    def _scipy(self):
-        if self._matrices is None:
-            self._matrices = self._bsr(*self._blocks)
-        return self._matrices
-
-    # the four blocks as scipy BSR matrices, made when first asked for (the
-    # solve itself uses the numba products below)
+    # the four blocks as scipy BSR matrices, made from the pair form when first
+    # asked for (the solve itself uses the pair-form products below)
     @property
     def R_FU(self) -> sp.bsr_matrix:
         return self._scipy()[0]
@@ -549,104 +440,104 @@ class NearField:
     def R_SE(self) -> sp.bsr_matrix:
         return self._scipy()[3]
 
-    def _bsr(self, indptr, indices, dFU, dFE, dSU, dSE):
-        n = self.n
-        indptr, indices = _scipy_index(indptr, indices)
+    def _scipy(self):
+        if self._matrices is None:
+            indptr, indices, data = self._bsr_arrays(self._form, range(4))
+            n = self.n
+            indptr, indices = _scipy_index(indptr, indices)
+            self._matrices = tuple(
+                sp.bsr_matrix((g, indices, indptr), shape=(n * R, n * C), copy=False)
+                for g, (R, C) in zip(data, _SHAPES)
+            )
+        return self._matrices
 
-        def bsr(data, R, C):
-            return sp.bsr_matrix((data, indices, indptr), shape=(n * R, n * C), copy=False)
+    @staticmethod
+    def _bsr_arrays(form, which):
+        """(indptr, indices, [data of block k for k in which]) of a pair form."""
+        n, i, j = form[0], form[1], form[2]
+        indptr, indices, _, pij, pji, _ = _structure(n, i, j)
+        diag = _diagonal_slots(indptr, indices)
+        data = []
+        for k in which:
+            A, At = form[3 + k], form[3 + _TRANSPOSED[k]]
+            g = np.empty((indices.shape[0],) + _SHAPES[k])
+            _scatter_bsr(pij, pji, diag, A, At, form[7 + k], g)
+            data.append(g)
+        return indptr, indices, data
 
-        return bsr(dFU, 6, 6), bsr(dFE, 6, 5), bsr(dSU, 5, 6), bsr(dSE, 5, 5)
-
-    def _buffers(self, nb, reuse, zero=True):
-        shapes = ((6, 6), (6, 5), (5, 6), (5, 5))
-        if reuse and self._storage is not None and self._storage[0].shape[0] >= nb:
-            bufs = [a[:nb] for a in self._storage]
-            if zero:
-                for a in bufs:
-                    a.fill(0.0)
-            return bufs
-        cap = nb + nb // 10 + 16 if reuse else nb
-        store = [(np.zeros if zero else np.empty)((cap,) + s) for s in shapes]
-        if reuse:
-            self._storage = store
-        return [a[:nb] for a in store]
-
-    def _assemble(self, mask, reuse=False):
+    def _pair_form(self, mask, reuse=False):
+        """(n, i, j, pFU, pFE, pSU, pSE, DFU, DFE, DSU, DSE) of the pairs in
+        ``mask`` (all when None): pair p's block (i_p, j_p) and the diagonal
+        blocks, each of the four parts of the operator in an array of its own.
+        With ``reuse`` the storage of the last update is written over (the
+        first-touch page faults of a new allocation cost more than the fill
+        at large N)."""
         n = self.n
         pl = self.pairs
         if mask is None:
             i, j, d, r = pl.i, pl.j, pl.d, pl.r
         else:
             i, j, d, r = pl.i[mask], pl.j[mask], pl.d[mask], pl.r[mask]
-        indptr, indices, pii, pij, pji, pjj = _structure(n, i, j)
-        nb = indices.shape[0]
-        _, lu = _res.interpolants()
+        i = np.ascontiguousarray(i, dtype=np.int64)
+        j = np.ascontiguousarray(j, dtype=np.int64)
         d = np.ascontiguousarray(d, dtype=np.float64)
         r = np.ascontiguousarray(r, dtype=np.float64)
         # (numba's thread count is asked only where it matters: the query costs
         # more than a small product)
         nt = numba.get_num_threads() if n >= PARALLEL_THRESHOLD else 1
-        # threads: when every pair owns its two off-diagonal slots (no pair
-        # repeated by images, no particle paired with its own image)
-        self.owned_fill = nb == n + 2 * len(r)
-        self.threaded_fill = nt > 1 and n >= PARALLEL_THRESHOLD and self.owned_fill
-        if self.owned_fill:
-            dFU, dFE, dSU, dSE = self._buffers(nb, reuse, zero=False)
-            fill = _fill_blocks_parallel if self.threaded_fill else _fill_blocks_owned
-            fill(
-                d, r, np.ascontiguousarray(i, dtype=np.int64),
-                np.ascontiguousarray(j, dtype=np.int64), pij, pji,
-                _diagonal_slots(indptr, indices), self.h_min, self.r_lub, *lu.args(),
-                _lub.BASIS, dFU, dFE, dSU, dSE,
-                np.empty((nt if self.threaded_fill else 1, n, 11, 11)),
-            )  # fmt: skip
-        else:
-            dFU, dFE, dSU, dSE = self._buffers(nb, reuse)
-            _fill_blocks(
-                d, r, pii, pij, pji, pjj, self.h_min, self.r_lub, *lu.args(), _lub.BASIS,
-                dFU, dFE, dSU, dSE,
-            )  # fmt: skip
+        self.threaded_fill = nt > 1
+        pairs = self._buffers("pairs", r.shape[0], reuse)
+        diag = self._buffers("diag", n, reuse)
+        acc = self._buffers("acc", nt * n, reuse, shapes=((11, 11),))[0].reshape(nt, n, 11, 11)
+        _, lu = _res.interpolants()
+        fill = _fill_pairs_parallel if self.threaded_fill else _fill_pairs
+        fill(d, r, i, j, self.h_min, self.r_lub, *lu.args(), _lub.BASIS, *pairs, *diag, acc)
+        return (n, i, j, *pairs, *diag)
 
-        return indptr, indices, dFU, dFE, dSU, dSE
+    def _buffers(self, key, rows, reuse, shapes=None):
+        """Arrays (rows, ·, ·) of the four parts' shapes (or of ``shapes``),
+        kept with some spare room when ``reuse``."""
+        shapes = _SHAPES if shapes is None else shapes
+        store = self._storage.get(key) if reuse else None
+        if store is None or store[0].shape[0] < rows:
+            cap = rows + rows // 10 + 16 if reuse else rows
+            store = [np.empty((cap,) + s) for s in shapes]
+            if reuse:
+                self._storage[key] = store
+        return [a[:rows] for a in store]
 
-    def _product(self, k, x, rows):
-        indptr, indices = self._blocks[:2]
-        out = np.empty(rows * self.n)
+    def _product(self, k, x):
+        """Block k (0 FU, 1 FE, 2 SU, 3 SE) of the operator times x."""
+        f = self._form
+        R, C = _SHAPES[k]
         x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
-        data = self._blocks[2 + k]
-        if rows == 6:
-            _bsr_matvec_6(indptr, indices, data, x, out)
-        elif rows == 5:
-            _bsr_matvec_5(indptr, indices, data, x, out)
+        if x.shape[0] != C * self.n:
+            raise ValueError(f"NearField: expected a vector of {C * self.n}, got {x.shape[0]}")
+        out = np.empty(R * self.n)
+        A, At, D = f[3 + k], f[3 + _TRANSPOSED[k]], f[7 + k]
+        nt = numba.get_num_threads() if k == 0 and self.n >= PARALLEL_THRESHOLD else 1
+        if nt > 1:
+            _pair_matvec_parallel(f[1], f[2], A, At, D, x, out, np.empty((nt, R * self.n)))
         else:
-            _bsr_matvec(indptr, indices, data, x, out)
+            _pair_matvec(f[1], f[2], A, At, D, x, out)
         return out
 
     def apply_FU(self, V) -> np.ndarray:
-        """R_FU V for V (6N,): on numba's threads from N = PARALLEL_THRESHOLD
-        (``bench/bench_nearfield.py --threads 2``, φ = 0.4: 16.6 → 8.0 ms at
-        N = 16384 against scipy's serial product, 1.46 → 0.86 ms at 4096,
-        0.40 → 0.31 ms at 1024), else serial, bitwise scipy's product."""
-        if self.n >= PARALLEL_THRESHOLD and numba.get_num_threads() > 1:
-            indptr, indices, data = self._blocks[0], self._blocks[1], self._blocks[2]
-            out = np.empty(6 * self.n)
-            x = np.ascontiguousarray(V, dtype=np.float64).reshape(-1)
-            _bsr6_apply_parallel(indptr, indices, data, x, out)
-            return out
-        return self._product(0, V, 6)
+        """R_FU V for V (6N,), from the pair form (``_pair_matvec``); on numba's
+        threads from N = PARALLEL_THRESHOLD (the solve's per-iteration product)."""
+        return self._product(0, V)
 
     def apply_FE(self, E) -> np.ndarray:
-        """R_FE E for E (5N,), bitwise scipy's product (6N,)."""
-        return self._product(1, E, 6)
+        """R_FE E for E (5N,) → (6N,)."""
+        return self._product(1, E)
 
     def apply_SU(self, V) -> np.ndarray:
-        """R_SU V for V (6N,), bitwise scipy's product (5N,)."""
-        return self._product(2, V, 5)
+        """R_SU V for V (6N,) → (5N,)."""
+        return self._product(2, V)
 
     def apply_SE(self, E) -> np.ndarray:
-        """R_SE E for E (5N,), bitwise scipy's product (5N,)."""
-        return self._product(3, E, 5)
+        """R_SE E for E (5N,) → (5N,)."""
+        return self._product(3, E)
 
     def close_R_FU(self, r_cut: float = R_PRECOND) -> sp.bsr_matrix:
         """R_FU (6N × 6N) of the pairs closer than ``r_cut`` only (FSD preconditioner)."""
@@ -658,7 +549,8 @@ class NearField:
     def close_FU_blocks(self, r_cut: float = R_PRECOND):
         """``close_R_FU`` as BSR arrays (indptr, indices, data (nb, 6, 6)), int64."""
         mask = self.pairs.r < float(r_cut)
-        return self._assemble(mask)[:3]
+        indptr, indices, data = self._bsr_arrays(self._pair_form(mask), (0,))
+        return indptr, indices, data[0]
 
     def apply(self, V, E):
         """(−F^H, −S^H) = R_lub · (V, E): V (N, 6) or (6N,), E (N, 5) or (5N,) → ((N, 6), (N, 5))."""
