@@ -150,7 +150,7 @@ scenes:
     shear_rate: [0.1, 0.3, 1, 3]   # lower rates cut; rest: scene d0 (header)
     seeds: [1, 2]          # averaged per point, error across seeds (header)
     dt: 0.025
-    t_end: {min: 20, strain: 10, max: 100}  # 100 at gamma-dot = 0.1, 33.4 at 0.3, 20 above
+    t_end: {min: 20, strain: 40, max: 400}  # 400 at gamma-dot = 0.1, 133.4 at 0.3, 40 at 1, 20 at 3 (header)
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
     resources: {mem_mb: 1000}  # runtime: from the cost table
   abps:
@@ -228,20 +228,5 @@ scenes:
     seeds: [1]
     dt: 0.025
     t_end: {min: 200, tau_a: 160, tau_a_phi: 30, max: 2000}  # 800 at |B2| = 0.2; 1500 at phi = 0.1 (header)
-    output: {frame_every: 40, series_every: 4, checkpoint_every: 400}
-    resources: {mem_mb: 1000}
-  d0_scaling:
-    description: "B2 = 0.1 at phi = 0.4: the tau_a scaling of D0 (header)"
-    model: fsd
-    orientations: balanced
-    integrator: adaptive
-    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
-    N: [128]
-    phi: [0.4]
-    cases: [{B2: 0.1}]
-    shear_rate: [0]
-    seeds: [1]
-    dt: 0.025
-    t_end: {min: 200, tau_a: 160, max: 2000}  # 1600 at |B2| = 0.1
     output: {frame_every: 40, series_every: 4, checkpoint_every: 400}
     resources: {mem_mb: 1000}
