@@ -111,6 +111,30 @@ def test_passive_rest_run_gives_nan_not_errors(rng):
     assert row["kind"] == "passive"
 
 
+def test_no_rest_run_gives_nan_ratios_and_no_data_claims(rng, tmp_path):
+    """Sheared shakers without any rest run (a configuration of sheared runs
+    only): the ratios to the rest state are there, NaN, and the claims that
+    need them say "no data" instead of failing."""
+    from fsd.analysis import claims
+
+    dfs = [
+        tables.reduce_scalars(_run(rng, gd, 0.003, pi=0.02, phi_int=0.001), t0=0.0, dynamics=False)
+        for gd in (0.4, 1.0)
+    ]
+    out = tables.add_rest_normalisation(tables.wide_table(tables.merge_tables(dfs)))
+    for q in ("Phi_over_Phi0", "Phi_int_over_Phi0", "N1_over_Pi0", "N2_over_Pi0"):
+        assert q in out.columns and not np.isfinite(out[q].to_numpy(dtype=float)).any()
+    data = claims.ClaimData(tables={"fig_Pe_edi": {"scalars": out}})
+    pe = [c for c in claims.CLAIMS if c.figure == "fig_Pe_edi"]
+    df = claims.evaluate(data, claims=pe)
+    assert len(df) == len(pe) and set(df["verdict"]) == {"no data"}
+    # and the figure is drawn, without its ratio points
+    from fsd.analysis.figures.Pe_edi import fig_Pe_edi
+
+    fig_Pe_edi(out, pdf=tmp_path / "f.pdf", png=tmp_path / "f.png")
+    assert (tmp_path / "f.png").stat().st_size > 0
+
+
 def test_average_seeds_uses_the_spread_across_seeds():
     from fsd.analysis.tables import average_seeds
 

@@ -313,8 +313,10 @@ def add_rest_normalisation(
                 res[f"{q}_err"] = np.sqrt(np.nansum(e**2)) / max(np.sum(np.isfinite(v)), 1)
         return pd.Series(res)
 
-    if rest.empty:
-        ref = pd.DataFrame(columns=keys)
+    if rest.empty:  # no rest state: the ratios below are there, NaN
+        cols = [f"{q}{e}" for q in ("Phi0", "Pi0") for e in ("", "_err")]
+        ref = pd.DataFrame(columns=keys).astype(out[keys].dtypes.to_dict())
+        ref = ref.assign(**{c: pd.Series(dtype=float) for c in cols})
     else:
         ref = rest.groupby(keys, dropna=False)[list(rest.columns)].apply(_agg).reset_index()
     merged = out.merge(ref, on=keys, how="left", suffixes=("", "_rest"))

@@ -35,7 +35,8 @@ def fig_Pe_edi(scalars, pdf=None, png=None):
         S.legend(ins, fontsize=5, loc="upper left")
         ins.set_title(rf"pullers, $\phi={phi0:g}$", fontsize=5)
     v, _ = G.col(G.shakers(df), "Phi_over_Phi0")
-    if len(v) and np.all(v[np.isfinite(v)] > 0):
+    v = v[np.isfinite(v)]  # none without rest states
+    if len(v) and np.all(v > 0):
         a.set_yscale("log")
     S.panel_labels((a, b))
     S.save(fig, pdf, png)
