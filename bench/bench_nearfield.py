@@ -7,10 +7,11 @@ interpolation error of every resistance function (exact and lubrication-only)
 and the measured jump of each lubrication function at the cutoff r_lub = 4.
 
 Positions: ``fsd.runs.packing.random_packing`` at phi = 0.45 (cubic box).
-Assembly = ``NearField(positions, box)`` (pair list, 22×22 blocks, four BSR
-matrices), and ``update`` = the same rebuild reusing the block storage (the
-per-step path); the pair-list part is also timed alone.  Apply = (V, E) ↦ (F, S)
-with scipy BSR products and with the numba matrix-free block product; and
+Assembly = ``NearField(positions, box)`` (pair list, the pair blocks and the
+diagonal blocks: the pair form), and ``update`` = the same rebuild reusing its
+storage (the per-step path); the pair-list part is also timed alone.  Apply =
+(V, E) ↦ (F, S) with scipy BSR products (of the matrices scattered from the
+pair form, made once) and with the numba pair-form products; and
 the product the saddle-point solve makes at every GMRES iteration, R_FU V,
 with scipy (``apply_FU_scipy_s``) and with ``NearField.apply_FU``
 (``apply_FU_s``: threaded from N = 1024 when numba has ``--threads`` > 1).  The
