@@ -153,6 +153,21 @@ scenes:
     t_end: {min: 20, strain: 40, max: 400}  # 400 at gamma-dot = 0.1, 133.4 at 0.3, 40 at 1, 20 at 3 (header)
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
     resources: {mem_mb: 1000}  # runtime: from the cost table
+  shakers_rest:
+    description: "seeds 2 and 3 of the d0 rest run of pullers at phi = 0.1, whose one seed drifts (header)"
+    model: fsd
+    orientations: balanced
+    integrator: adaptive
+    adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
+    N: [128]
+    phi: [0.1]
+    cases: [{B2: 0.2}]
+    shear_rate: [0]
+    seeds: [2, 3]          # with d0's seed 1: a point of three seeds, judged as an ensemble
+    dt: 0.025
+    t_end: {min: 200, tau_a: 160, tau_a_phi: 30, max: 2000}  # 1500, as d0 at phi = 0.1
+    output: {frame_every: 40, series_every: 4, checkpoint_every: 400}
+    resources: {mem_mb: 1000}
   abps:
     description: "tab:ABPs: five persistence lengths at phi = 0.1"
     model: fsd
