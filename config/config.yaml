@@ -134,7 +134,7 @@
 # period is 5-6.7 at gamma-dot = 1 and 1.8-2.2 at 3, against 2 pi/gamma-dot =
 # 6.3 and 2.1), and a window of one or two periods is a drift.  Next: strain 40 (t = 400, 133.4, 40 at 0.1, 0.3, 1; 48 runs, 2.1
 # CPU-hours by the cost table).
-rest_from: [d0]  # the shaker figures' rest states: the long rest runs (header)
+rest_from: [d0, shakers_rest]  # the shaker figures' rest states: the long rest runs (header)
 description: "default, reduced scale: N = 128 (size scene 128-256), fsd, adaptive heun dt <= 0.025, balanced orientations, the phi = 0.4 decider"
 reduce: {groups: 8}
 scenes:

@@ -624,7 +624,12 @@ def figure_inputs(cfg: WorkflowConfig, fig: str) -> dict[str, list[str]]:
     scenes = FIGURES[fig]
     mine = [r for r in runs if r.scene in scenes]
     rest_from = tuple(cfg.rest_from or ()) if "shakers" in scenes else ()
-    mine += [r for r in runs if r.scene in rest_from and r.shear_rate == 0 and r.kind == "shaker"]
+    mine += [
+        r
+        for r in runs
+        if r.scene in rest_from and r.scene not in scenes and r.shear_rate == 0
+        and r.kind == "shaker"
+    ]  # fmt: skip
     out: dict[str, list[str]] = {}
 
     def names(rs):
