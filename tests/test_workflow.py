@@ -395,15 +395,18 @@ def test_d0_scenes_hold_rest_runs_of_shakers_and_d0_from_names_real_scenes():
 
 
 def test_rest_from_gives_the_shaker_figures_their_rest_states():
-    """The default takes its shakers' rest states from the long runs of scene d0;
-    a rest run in two scenes, or a scene without rest runs, is refused by key."""
+    """The default takes its shakers' rest states from the long runs of scene d0
+    and the extra seeds of scene shakers_rest, each listed once; a rest run in
+    two scenes, or a scene without rest runs, is refused by key."""
     cfg = load_workflow_config(REPO / "config" / "config.yaml")
-    assert cfg.rest_from == ["d0"]
+    assert cfg.rest_from == ["d0", "shakers_rest"]
     rest = figure_inputs(cfg, "fig_phi_edi0")["scalars"]
-    assert rest and all(n.startswith("d0/") and "_gd0_" in n for n in rest)
+    assert len(rest) == len(set(rest)) == 10  # 8 of d0, 2 of shakers_rest
+    assert all(n.split("/")[0] in ("d0", "shakers_rest") and "_gd0_" in n for n in rest)
     pe = figure_inputs(cfg, "fig_Pe_edi")["scalars"]
     assert set(rest) < set(pe) and any(n.startswith("shakers/") for n in pe)
-    assert any(n.startswith("d0/") for n in figure_inputs(cfg, "fig_gr")["rdf"])
+    rdf = figure_inputs(cfg, "fig_gr")["rdf"]
+    assert any(n.startswith("d0/") for n in rdf) and any(n.startswith("shakers_rest/") for n in rdf)
     # figures of other scenes do not read them
     assert not any(n.startswith("d0/") for n in figure_inputs(cfg, "fig_eta_N")["scalars"])
     raw = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
@@ -414,7 +417,8 @@ def test_rest_from_gives_the_shaker_figures_their_rest_states():
     raw["rest_from"] = ["abps"]
     with pytest.raises(WorkflowConfigError, match="rest_from: scene 'abps' has no rest runs"):
         load_workflow_config(raw)
-    raw["rest_from"] = ["shakers_rest"]  # not configured in the default
+    raw["rest_from"] = ["shakers_rest"]
+    del raw["scenes"]["shakers_rest"]  # not configured
     with pytest.raises(WorkflowConfigError, match="rest_from names scene 'shakers_rest'"):
         load_workflow_config(raw)
 
