@@ -99,7 +99,7 @@
 #   the excess held: a difference of 0.17 or more, >= 10 sigma here.  Its
 #   points are drawn with the shaker families in fig:pxpy and fig:visc.
 #   Their Pe, and every shaker's, comes from this configuration's own long
-#   rest runs (scenes d0 and d0_scaling, the runs of config/d0.yaml: 9 runs
+#   rest runs (scenes d0 and, until 2026-12-21, d0_scaling, the runs of config/d0.yaml: 9 runs
 #   of t = 800-1600, 2.0 CPU-h by the cost table of 2026-12-20, which the
 #   remeasured table left room for; rule d0_table, fig_d0).  Before they are
 #   in: the packaged table (src/fsd/data/d0/) has phi = 0.4 pullers D0 =
@@ -132,8 +132,23 @@
 # at 0.3, 25 of 32 at 1 and 3.  The orientations turn with the vorticity, so
 # <p_x p_y> swings as sin(gamma-dot t) (amplitude 0.03-0.05; its dominant
 # period is 5-6.7 at gamma-dot = 1 and 1.8-2.2 at 3, against 2 pi/gamma-dot =
-# 6.3 and 2.1), and a window of one or two periods is a drift.  Next: strain 40 (t = 400, 133.4, 40 at 0.1, 0.3, 1; 48 runs, 2.1
-# CPU-hours by the cost table).
+# 6.3 and 2.1), and a window of one or two periods is a drift.
+#
+# Revision 2026-12-21.  The sheared shakers run 40 strains (t_end rule {min:
+# 20, strain: 40, max: 400}: 400 at gamma-dot = 0.1, 133.4 at 0.3, 40 at 1,
+# 20 at 3), about six periods of <p_x p_y>.  Measured (the 48 longer runs, made
+# 2026-12-21 at c26ebb1): settled 14 of 16 at gamma-dot = 0.1 (before: 9),
+# 15 of 16 at 0.3 (5), 16 of 16 at 1 and 13 of 16 at 3 (25 of 32 at 1 and 3
+# together; the runs at 3 are unchanged, t = 20).
+# Scene shakers_rest now holds seeds 2 and 3 of the rest run of pullers at
+# phi = 0.1 (t = 1500; 0.47 CPU-hours by the cost table): its one seed
+# drifts across its window (orientation memory 221), and that point held back
+# the five claims of fig:phi-edi0 and the rest curves of fig_gr and
+# fig_adf_shear; with three seeds it is judged as an ensemble.  d0_scaling
+# (the tau_a check of D0, done: config/d0.yaml) is cut from the default.
+# By the cost table: 5.83 CPU-hours, 120 runs; the table overestimates what
+# the archived runs took (measured / estimated below 0.9, `snakemake cost`),
+# and the code is faster than when the table was measured (issue 18).
 rest_from: [d0, shakers_rest]  # the shaker figures' rest states: the long rest runs (header)
 description: "default, reduced scale: N = 128 (size scene 128-256), fsd, adaptive heun dt <= 0.025, balanced orientations, the phi = 0.4 decider"
 reduce: {groups: 8}

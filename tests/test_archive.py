@@ -200,3 +200,9 @@ def test_archived_only_takes_the_runs_the_archive_holds_and_nothing_else(ran, tm
         wf, "-n", "--configfile", "config/ci.yaml", "--config", "archived_only=true"
     )
     assert res.returncode != 0 and "fig_snaps reads trajectories" in res.stdout + res.stderr
+    # ... but left out of `figures`, it does not stop the others
+    res = run_snakemake(
+        wf, "-n", "--configfile", "config/ci.yaml", "--config", "archived_only=true",
+        'figures=["fig_phi_edi0", "fig_visc"]',
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr[-3000:]

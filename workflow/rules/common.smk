@@ -81,7 +81,7 @@ def figure_runs(fig):
     with `archived_only`, only those the run archive holds."""
     kinds = figure_inputs(CFG, fig)
     if CFG.archived_only:
-        if kinds.get("runs"):
+        if kinds.get("runs") and fig in CFG.figures:
             raise ValueError(
                 f"\narchived_only: {fig} reads trajectories, which the run archive does "
                 "not keep; leave it out of `figures`"
