@@ -14,7 +14,7 @@ model: fsd
 tolerance: 0.001
 integrator: adaptive
 dt: 0.025
-t_end: 33.4
+t_end: 133.4
 output:
   frame_every: 4
   series_every: 1
