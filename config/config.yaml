@@ -165,7 +165,7 @@ scenes:
     shear_rate: [0.1, 0.3, 1, 3]   # lower rates cut; rest: scene d0 (header)
     seeds: [1, 2]          # averaged per point, error across seeds (header)
     dt: 0.025
-    t_end: {min: 20, strain: 40, max: 400}  # 400 at gamma-dot = 0.1, 133.4 at 0.3, 40 at 1, 20 at 3 (header)
+    t_end: {min: 40, strain: 40, max: 400}  # 400 at gamma-dot = 0.1, 133.4 at 0.3, 40 at 1 and 3 (header)
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
     resources: {mem_mb: 1000}  # runtime: from the cost table
   shakers_rest:
