@@ -135,19 +135,19 @@
 # 6.3 and 2.1), and a window of one or two periods is a drift.
 #
 # Revision 2026-12-21.  The sheared shakers run 40 strains (t_end rule {min:
-# 20, strain: 40, max: 400}: 400 at gamma-dot = 0.1, 133.4 at 0.3, 40 at 1,
-# 20 at 3), about six periods of <p_x p_y>.  Measured (the 48 longer runs, made
+# 40, strain: 40, max: 400}: 400 at gamma-dot = 0.1, 133.4 at 0.3, 40 at 1
+# and 3), about six periods of <p_x p_y>.  Measured (the 48 longer runs, made
 # 2026-12-21 at c26ebb1): settled 14 of 16 at gamma-dot = 0.1 (before: 9),
-# 15 of 16 at 0.3 (5), 16 of 16 at 1 and 13 of 16 at 3 (25 of 32 at 1 and 3
-# together; the runs at 3 are unchanged, t = 20).
+# 15 of 16 at 0.3 (5), 16 of 16 at 1 (25 of 32 at 1 and 3 together); at 3,
+# 13 of 16 at t = 20 and 15 of 16 at t = 40 (min: 40, the last 16 runs).
 # Scene shakers_rest now holds seeds 2 and 3 of the rest run of pullers at
 # phi = 0.1 (t = 1500; 0.47 CPU-hours by the cost table): its one seed
 # drifts across its window (orientation memory 221), and that point held back
 # the five claims of fig:phi-edi0 and the rest curves of fig_gr and
 # fig_adf_shear; with three seeds it is judged as an ensemble.  d0_scaling
 # (the tau_a check of D0, done: config/d0.yaml) is cut from the default.
-# By the cost table: 5.83 CPU-hours, 120 runs; the table overestimates what
-# the archived runs took (measured / estimated below 0.9, `snakemake cost`),
+# By the cost table: 6.01 CPU-hours, 120 runs; the archived runs took 4.56
+# (measured / estimated = 0.76, `snakemake cost`): 2.3 h on 2 cores,
 # and the code is faster than when the table was measured (issue 18).
 rest_from: [d0, shakers_rest]  # the shaker figures' rest states: the long rest runs (header)
 description: "default, reduced scale: N = 128 (size scene 128-256), fsd, adaptive heun dt <= 0.025, balanced orientations, the phi = 0.4 decider"

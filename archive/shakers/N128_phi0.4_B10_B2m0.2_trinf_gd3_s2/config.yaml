@@ -14,7 +14,7 @@ model: fsd
 tolerance: 0.001
 integrator: adaptive
 dt: 0.025
-t_end: 20.0
+t_end: 40.0
 output:
   frame_every: 4
   series_every: 1
