@@ -124,16 +124,21 @@ def test_second_signal_stops_at_once_keeping_the_last_checkpoint(tmp_path, monke
 
 
 def test_max_wall_stops_before_the_budget_and_resumes_bitwise(tmp_path):
-    # three times LONG (about 6 s here on 2026-12-20, where LONG alone took 1.9 s and
-    # so could finish inside the 2 s budget): the run must outlast the budget
+    # three times LONG (about 6 s on 2026-12-20, where LONG alone took 1.9 s)
     longer = {**LONG, "t_end": 3.0 * LONG["t_end"]}
     conf = tmp_path / "longer.yaml"
     conf.write_text(yaml.safe_dump(longer))
-    ref = arrays(run(longer, tmp_path / "ref.nc"))[0]
-    out = tmp_path / "w.nc"
-    budget = 2.0
     t0 = time.monotonic()
-    status = main(["run", str(conf), "--out", str(out), "--no-progress", "--max-wall", "2s"])
+    ref = arrays(run(longer, tmp_path / "ref.nc"))[0]
+    # the budget from this machine's own time for the whole run (a fixed 2 s was
+    # outlasted by a run of 1.9 s on one machine and undercut on another, once
+    # the code was faster): well inside it, so the run must stop
+    budget = round(max(0.5, 0.4 * (time.monotonic() - t0)), 2)
+    out = tmp_path / "w.nc"
+    t0 = time.monotonic()
+    status = main(
+        ["run", str(conf), "--out", str(out), "--no-progress", "--max-wall", f"{budget}s"]
+    )
     elapsed = time.monotonic() - t0
     assert status == EXIT_STOPPED
     # stopped, with its checkpoint written, about inside the budget: this clock starts
