@@ -226,20 +226,26 @@ def scalars_from_pair_resistance(d_unit, R, basis=None):
 
 
 @njit(cache=True, inline="always")
+def bracket(a, lo, hi, x):
+    """The last index k in [lo, hi) with a[k] ≤ x, for a sorted a with
+    a[lo] ≤ x (bisection; lo when none further qualifies)."""
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if a[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True, inline="always")
 def _knot_interval(t_knots, t):
     """(k, t − t_k) of the knot interval [t_k, t_k+1] that holds t ≥ t_0; at or
     above the last knot the last interval at its right end (g held there)."""
     n = t_knots.shape[0]
     if t >= t_knots[n - 1]:
         return n - 2, t_knots[n - 1] - t_knots[n - 2]
-    lo = 0
-    hi = n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if t_knots[mid] <= t:
-            lo = mid
-        else:
-            hi = mid
+    lo = bracket(t_knots, 0, n - 1, t)
     return lo, t - t_knots[lo]
 
 

@@ -205,16 +205,6 @@ def _scatter_bsr(pij, pji, diag, A, At, D, data):
                 data[qt, a, b] += At[p, b, a]
 
 
-@njit(cache=True)
-def _diagonal_slots(indptr, indices):
-    """Slot of block (k, k) in each block row k."""
-    n = indptr.shape[0] - 1
-    out = np.empty(n, dtype=np.int64)
-    for k in range(n):
-        out[k] = _find(indices, indptr[k], indptr[k + 1], k)
-    return out
-
-
 def _scipy_index(indptr, indices):
     """BSR index arrays as int32 when they fit: scipy keeps int32 indices then,
     and handing it int32 spares the check and the copy of each constructor."""
@@ -302,19 +292,9 @@ def _pair_matvec_parallel(i, j, A, At, D, x, out, buf):
 
 
 @njit(cache=True)
-def _find(indices, lo, hi, c):
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if indices[mid] <= c:
-            lo = mid
-        else:
-            hi = mid
-    return lo
-
-
-@njit(cache=True)
 def _structure_kernel(n, i, j):
-    """Block rows with sorted, unique columns (diagonal always present) and pair slots."""
+    """Block rows with sorted, unique columns (diagonal always present), the
+    slots of each pair's blocks (i, j) and (j, i), and each row's diagonal slot."""
     count = np.ones(n, dtype=np.int64)
     P = i.shape[0]
     for p in range(P):
@@ -355,22 +335,22 @@ def _structure_kernel(n, i, j):
                 q += 1
         indptr[r + 1] = q
     indices = indices[:q].copy()
-    pii = np.empty(P, dtype=np.int64)
     pij = np.empty(P, dtype=np.int64)
     pji = np.empty(P, dtype=np.int64)
-    pjj = np.empty(P, dtype=np.int64)
     for p in range(P):
         a = i[p]
         b = j[p]
-        pii[p] = _find(indices, indptr[a], indptr[a + 1], a)
-        pij[p] = _find(indices, indptr[a], indptr[a + 1], b)
-        pji[p] = _find(indices, indptr[b], indptr[b + 1], a)
-        pjj[p] = _find(indices, indptr[b], indptr[b + 1], b)
-    return indptr, indices, pii, pij, pji, pjj
+        pij[p] = _lub.bracket(indices, indptr[a], indptr[a + 1], b)
+        pji[p] = _lub.bracket(indices, indptr[b], indptr[b + 1], a)
+    diag = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        diag[k] = _lub.bracket(indices, indptr[k], indptr[k + 1], k)
+    return indptr, indices, pij, pji, diag
 
 
 def _structure(n, i, j):
-    """Block sparsity (indptr, indices) with all diagonals, and the four block slots per pair."""
+    """Block sparsity (indptr, indices) with all diagonals, the two block slots
+    per pair and the diagonal slot per particle."""
     return _structure_kernel(
         int(n), np.ascontiguousarray(i, dtype=np.int64), np.ascontiguousarray(j, dtype=np.int64)
     )
@@ -455,8 +435,7 @@ class NearField:
     def _bsr_arrays(form, which):
         """(indptr, indices, [data of block k for k in which]) of a pair form."""
         n, i, j = form[0], form[1], form[2]
-        indptr, indices, _, pij, pji, _ = _structure(n, i, j)
-        diag = _diagonal_slots(indptr, indices)
+        indptr, indices, pij, pji, diag = _structure(n, i, j)
         data = []
         for k in which:
             A, At = form[3 + k], form[3 + _TRANSPOSED[k]]
