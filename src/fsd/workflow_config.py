@@ -30,6 +30,7 @@ from pydantic import (
     model_validator,
 )
 
+from .operators.resistance import H_MIN
 from .runs.config import Adaptive, ConfigError, FieldsError, cross_fields, validate, yaml_error
 
 __all__ = [
@@ -126,8 +127,25 @@ class Output(_Strict):
 
 
 class Repulsion(_Strict):
+    """The contact law (``fsd.runs.config.Repulsion``, ``docs/contact_law.md``)."""
+
     F0: float = Field(10.0, ge=0, allow_inf_nan=False)
     kappa: float = Field(100.0, gt=0, allow_inf_nan=False)
+    roughness: float = Field(
+        0.0, ge=0, lt=0.1, allow_inf_nan=False, description="r_col = 2 + roughness"
+    )
+    k_n: float = Field(0.0, ge=0, allow_inf_nan=False, description="collision stiffness")
+
+    def run_keys(self) -> dict:
+        """The run configuration's ``repulsion``: F0 and kappa, and the contact
+        options only where set, so that a smooth, springless scene has the run
+        configuration (and archive key) it had before they existed."""
+        out = {"F0": self.F0, "kappa": self.kappa}
+        if self.roughness:
+            out["roughness"] = self.roughness
+        if self.k_n:
+            out["k_n"] = self.k_n
+        return out
 
 
 class Resources(_Strict):
@@ -245,6 +263,13 @@ class Scene(_Strict):
         "random", description="initial orientations (fsd.runs.packing; balanced: N % 8 == 0)"
     )
     repulsion: Repulsion = Repulsion()
+    lubrication_floor: float = Field(
+        H_MIN,
+        gt=0,
+        le=0.1,
+        allow_inf_nan=False,
+        description="gap below which lubrication is frozen (fsd.runs.config.RunConfig)",
+    )
     output: Output = Output()
     threads: int = Field(1, ge=1, le=256, description="threads per simulate job")
     resources: Resources = Resources()
@@ -552,21 +577,29 @@ def resolve_t_end(run: Run, scene: Scene) -> float:
 def run_config(run: Run, scene: Scene) -> dict:
     """The run configuration (``fsd.runs.config`` keys) of one run."""
     c = run.case
-    return {
-        "N": int(run.N),
-        "phi": float(run.phi),
-        "squirmer": {"B1": float(c.B1), "B2": float(c.B2), "C1": float(c.C1), "tau_r": c.tau_r},
-        "shear_rate": float(run.shear_rate),
-        "repulsion": scene.repulsion.model_dump(),
-        "model": scene.model,
-        "tolerance": float(scene.tolerance),
-        "integrator": scene.integrator,
-        "dt": float(scene.dt),
-        "t_end": resolve_t_end(run, scene),
-        "output": scene.output.model_dump(),
-        "initial": {"orientations": scene.orientations},
-        "seed": int(run.seed),
-    } | ({"adaptive": scene.adaptive.model_dump()} if scene.adaptive is not None else {})
+    return (
+        {
+            "N": int(run.N),
+            "phi": float(run.phi),
+            "squirmer": {"B1": float(c.B1), "B2": float(c.B2), "C1": float(c.C1), "tau_r": c.tau_r},
+            "shear_rate": float(run.shear_rate),
+            "repulsion": scene.repulsion.run_keys(),
+            "model": scene.model,
+            "tolerance": float(scene.tolerance),
+            "integrator": scene.integrator,
+            "dt": float(scene.dt),
+            "t_end": resolve_t_end(run, scene),
+            "output": scene.output.model_dump(),
+            "initial": {"orientations": scene.orientations},
+            "seed": int(run.seed),
+        }
+        | ({"adaptive": scene.adaptive.model_dump()} if scene.adaptive is not None else {})
+        | (
+            {"lubrication_floor": float(scene.lubrication_floor)}
+            if scene.lubrication_floor != H_MIN
+            else {}
+        )
+    )
 
 
 def expand_runs(cfg: WorkflowConfig) -> dict[str, tuple[Run, dict]]:

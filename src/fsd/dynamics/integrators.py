@@ -85,21 +85,24 @@ def embedded_error(U0, Omega0, U1, Omega1, dt: float) -> float:
     return 0.5 * dt * float(max(du, do))
 
 
-def approach_limited_step(pairs, U, shear_rate: float, Ly: float, fraction: float, floor: float):
+def approach_limited_step(
+    pairs, U, shear_rate: float, Ly: float, fraction: float, floor: float, contact: float = 2.0
+):
     """Largest step with which no close pair approaches by more than ``fraction`` of its gap.
 
     ``pairs`` is a PairList (``Box.pairs``) of the positions at which the
     lab-frame velocities ``U`` were evaluated.  The velocity of the image of
     j is U_j + γ̇ Ly n_y e_x (its lattice vector moves with the tilt), so the
     rate of change of the centre distance is d̂·(U_j + γ̇Ly n_y e_x - U_i).
-    Gaps below ``floor`` count as ``floor``.  Returns inf if no pair approaches.
+    The gap is r - ``contact`` (the collision distance of the contact law);
+    gaps below ``floor`` count as ``floor``.  Returns inf if no pair approaches.
     """
     if len(pairs) == 0:
         return np.inf
     rel = U[pairs.j] - U[pairs.i]
     rel[:, 0] += shear_rate * Ly * pairs.image[:, 1]
     closing = -np.einsum("pk,pk->p", rel, pairs.d) / pairs.r
-    gap = np.maximum(pairs.r - 2.0, floor)
+    gap = np.maximum(pairs.r - contact, floor)
     ok = closing > 0
     if not ok.any():
         return np.inf

@@ -5,8 +5,16 @@ from numba import njit
 
 
 @njit(cache=True)
-def exponential_repulsion(n, i, j, d, r, F0, kappa, gap_cut):
-    """Repulsion F0 exp(-kappa h) along the line of centres, h = r - 2.
+def contact_repulsion(n, i, j, d, r, F0, kappa, gap_cut, r_col, k_n):
+    """The contact law along the line of centres (``docs/contact_law.md``).
+
+    Magnitude, pushing the pair apart, for centre distance r < 2 + gap_cut:
+
+    - F0 exp(-kappa (r - r_col)) for r >= r_col, or for every r when k_n = 0;
+    - F0 + k_n (r_col - r) below r_col when k_n > 0 (the collision spring).
+
+    r_col = 2 + roughness (2 for smooth spheres).  With r_col = 2 and k_n = 0
+    this is F0 exp(-kappa h), h = r - 2, to the bit.
 
     For pair images (i, j, d = x_j - x_i) returns the force on every particle
     (n,3) and each particle's interparticle stresslet -1/2 sum_j r_ij F_ij
@@ -19,7 +27,11 @@ def exponential_repulsion(n, i, j, d, r, F0, kappa, gap_cut):
         h = r[p] - 2.0
         if h >= gap_cut or r[p] == 0.0:
             continue
-        mag = F0 * np.exp(-kappa * h)
+        hc = r[p] - r_col
+        if hc < 0.0 and k_n > 0.0:
+            mag = F0 - k_n * hc
+        else:
+            mag = F0 * np.exp(-kappa * hc)
         a = i[p]
         b = j[p]
         for k in range(3):

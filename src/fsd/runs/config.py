@@ -15,6 +15,8 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from ..operators.resistance import H_MIN
+
 #: Hydrodynamic model levels, lightest first.
 MODELS = ("none", "farfield", "fsd")
 INTEGRATORS = ("euler", "heun", "adaptive")
@@ -112,12 +114,31 @@ class Squirmer(_Strict):
 
 
 class Repulsion(_Strict):
-    """Pair repulsion F0 exp(-kappa h) along the line of centres."""
+    """The contact law along the line of centres (``docs/contact_law.md``).
+
+    F0 exp(-kappa (r - r_col)) with r_col = 2 + roughness; below r_col, with
+    k_n > 0, the collision spring F0 + k_n (r_col - r).  The defaults
+    (roughness 0, k_n 0) are the paper's text: F0 exp(-kappa h), h = r - 2.
+    The paper's authors' code used roughness sqrt(1e-5) and k_n = 1e4.
+    """
 
     F0: float = Field(10.0, ge=0, allow_inf_nan=False, description="maximal force (tau_e = 1/F0)")
     kappa: float = Field(100.0, gt=0, allow_inf_nan=False, description="inverse range 1/a")
     cutoff: float | None = Field(
         None, gt=0, allow_inf_nan=False, description="gap beyond which the force is off (10/kappa)"
+    )
+    roughness: float = Field(
+        0.0,
+        ge=0,
+        lt=0.1,
+        allow_inf_nan=False,
+        description="offset of the collision distance r_col = 2 + roughness (a)",
+    )
+    k_n: float = Field(
+        0.0,
+        ge=0,
+        allow_inf_nan=False,
+        description="collision stiffness below r_col (0: the exponential continues)",
     )
 
     @property
@@ -199,6 +220,13 @@ class RunConfig(_Strict):
     t_end: float = Field(10.0, gt=0, allow_inf_nan=False, description="end time")
     output: Output = Output()
     initial: Initial = Initial()
+    lubrication_floor: float = Field(
+        H_MIN,
+        gt=0,
+        le=0.1,
+        allow_inf_nan=False,
+        description="gap below which the lubrication resistances keep their value at this gap",
+    )
     max_overlap: float = Field(
         0.1, gt=0, allow_inf_nan=False, description="stop when a gap falls below -max_overlap"
     )
@@ -268,6 +296,9 @@ class RunConfig(_Strict):
             "F0": self.repulsion.F0,
             "kappa": self.repulsion.kappa,
             "repulsion_cutoff": self.repulsion.gap_cutoff,
+            "roughness": self.repulsion.roughness,
+            "k_n": self.repulsion.k_n,
+            "lubrication_floor": self.lubrication_floor,
             "model": self.model,
             "tolerance": self.tolerance,
             "integrator": self.integrator,

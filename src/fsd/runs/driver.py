@@ -46,10 +46,11 @@ Integrators (``integrator:`` in the configuration):
   same for the rotation angle), must not exceed ``adaptive.tolerance``;
   the next step is Δt·clip(0.9 (tol/err)^(1/2), 0.2, 2); (ii) before the
   step, no pair within a gap of 0.25 may approach by more than
-  ``adaptive.gap_fraction`` of max(gap, κ⁻¹): far from contact a fraction of
-  the gap, near contact (and for overlapping pairs) a fraction of the range
-  κ⁻¹ of the repulsion, so that no pair force grows by more than a factor
-  exp(gap_fraction) in one step.  A step whose
+  ``adaptive.gap_fraction`` of max(gap, ℓ): far from contact a fraction of
+  the gap, near contact (and for overlapping pairs) a fraction of the length
+  ℓ over which the contact force grows by F (κ⁻¹, or F0/k_n with a collision
+  spring; gaps from the collision distance 2 + roughness), so that no pair
+  force grows by more than a factor ~exp(gap_fraction) in one step.  A step whose
   predictor or end state fails (GMRES failure, NaN, overlap beyond
   ``max_overlap``) or whose error is too large is retried with a smaller step
   (half the step, or the error-based step if smaller), at most
@@ -103,7 +104,7 @@ import numpy as np
 
 from .. import __version__
 from ..box import Box
-from ..dynamics.forces import repulsion
+from ..dynamics.forces import contact_length, repulsion
 from ..dynamics.integrators import (
     approach_limited_step,
     embedded_error,
@@ -355,6 +356,8 @@ class Simulation:
         s = cfg.squirmer
         self.d_r = s.rotational_diffusivity
         self.gap_cut = cfg.repulsion.gap_cutoff
+        # the near field's options: the gap below which lubrication is frozen
+        self.lubrication = {"h_min": cfg.lubrication_floor}
         # adaptive: (state, evaluation, warm start it was computed from) of the
         # end of the last accepted step, reused as the start of the next one
         self._cache = None
@@ -417,6 +420,7 @@ class Simulation:
         def rebuild(x, box):  # the pairs of a solve at x: the same list, bit for bit
             return rebuild_preconditioner(
                 x, box, model=cfg.model, tol=cfg.tolerance, threads=self.threads,
+                lubrication=self.lubrication,
                 pairs=VerletList().pairs(x, box, self.pair_reach(x.shape[0], box)),
             )  # fmt: skip
 
@@ -448,7 +452,11 @@ class Simulation:
         cfg = self.cfg
         box = self.box(state)
         pl = self.pair_list(state.x, box)
-        pf = repulsion(state.x, box, cfg.repulsion.F0, cfg.repulsion.kappa, self.gap_cut, pairs=pl)
+        rep = cfg.repulsion
+        pf = repulsion(
+            state.x, box, rep.F0, rep.kappa, self.gap_cut, pairs=pl,
+            roughness=rep.roughness, k_n=rep.k_n,
+        )  # fmt: skip
         t = state.time
         if pf.min_gap < -cfg.max_overlap:
             raise RunError(
@@ -476,6 +484,7 @@ class Simulation:
                 pair_stress=pf.virial,
                 guess=self.guess,
                 threads=self.threads,
+                lubrication=self.lubrication,
                 reuse=self.reuse,
                 pairs=pl,
             )
@@ -621,7 +630,8 @@ class Simulation:
             cfg.shear_rate,
             float(self.L[1]),
             a.gap_fraction,
-            1.0 / cfg.repulsion.kappa,  # the range of the repulsion
+            contact_length(cfg.repulsion.F0, cfg.repulsion.kappa, cfg.repulsion.k_n),
+            contact=2.0 + cfg.repulsion.roughness,  # gaps from the collision distance
         )
         proposal = state.dt_next if math.isfinite(state.dt_next) else cfg.dt
         h = max(a.dt_min, min(proposal, h_gap, a.dt_max))
