@@ -9,6 +9,7 @@ particles without translational noise) have
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -117,6 +118,16 @@ def test_d0_table_averages_seeds_with_the_spread_across_them():
     # spread across the two seeds: std/sqrt(2) = 5e-4 > sqrt(2 * 4e-4^2)/2 = 2.8e-4
     assert row["D0_err"] == pytest.approx(np.std([5e-3, 6e-3], ddof=1) / math.sqrt(2))
     assert not table[table["phi"] == 0.2].iloc[0]["resolved"]
+
+
+def test_d0_table_of_runs_without_a_fit_is_nan_without_warnings():
+    # a short run has no fit window: numpy's "All-NaN slice" warnings filled the CI log
+    rows = _rows().assign(tau_p=np.nan, p_corr_lo=np.nan, fit_lo=np.nan, fit_hi=np.nan)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        table = d0_table(rows)
+    assert table[["tau_p", "p_corr_lo", "fit_lo", "fit_hi"]].isna().all().all()
+    assert table["fit_lo"].notna().sum() == 0 and d0_table(_rows())["fit_lo"].eq(60.0).all()
 
 
 def test_lookup_scales_by_tau_a_keeps_the_sign_and_skips_unresolved_rows():

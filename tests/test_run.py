@@ -219,9 +219,16 @@ def test_fsd_run_resumes_bitwise(tmp_path, monkeypatch):
         "t_end": 0.03,
         "output": {"frame_every": 5, "series_every": 1, "checkpoint_every": 10},
     }
-    ref, _ = arrays(run(cfg, tmp_path / "ref.nc"))
+    # the uninterrupted run, the interrupted half and the resumed half each in a
+    # process of its own: the FFT plans (and everything else) must not depend on it
+    conf = tmp_path / "f.yaml"
+    conf.write_text(yaml.safe_dump(cfg))
+    cmd = [sys.executable, "-m", "fsd", "run", str(conf), "--no-progress"]
+    subprocess.run(cmd + ["--out", str(tmp_path / "ref.nc")], check=True, timeout=300)
+    ref, _ = arrays(tmp_path / "ref.nc")
     assert np.all(ref["gmres_iterations"][1:] > 0)
     interrupt_at(monkeypatch, cfg, tmp_path / "b.nc", 15)
-    got, _ = arrays(run(cfg, tmp_path / "b.nc", resume=True))
+    subprocess.run(cmd + ["--out", str(tmp_path / "b.nc"), "--resume"], check=True, timeout=300)
+    got, _ = arrays(tmp_path / "b.nc")
     for k in ref:
         assert np.array_equal(ref[k], got[k]), k

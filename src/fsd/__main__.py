@@ -32,6 +32,12 @@ def _parser() -> argparse.ArgumentParser:
         help="wall-clock budget (3600, 90m, 2h, 1h30m): stop with a checkpoint before it "
         "runs out (exit status 75; continue with --resume)",
     )
+    r.add_argument(
+        "--log-every",
+        metavar="SECONDS",
+        type=float,
+        help="a line of progress on stderr at most this often (for logs)",
+    )
     bar = r.add_mutually_exclusive_group()
     bar.add_argument("--progress", dest="progress", action="store_true", default=None)
     bar.add_argument("--no-progress", dest="progress", action="store_false")
@@ -123,7 +129,14 @@ def main(argv=None) -> int:
     if args.command == "archive":
         return _archive(args)
     from .runs.config import ConfigError, dump_config, load_config
-    from .runs.driver import EXIT_STOPPED, CheckpointError, RunError, RunStopped, run
+    from .runs.driver import (
+        EXIT_STOPPED,
+        CheckpointError,
+        RunError,
+        RunStopped,
+        feasibility,
+        run,
+    )
 
     if args.command == "cost":
         from .cost import cost_report
@@ -145,7 +158,10 @@ def main(argv=None) -> int:
         return 0
     try:
         if args.command == "check":
-            print(dump_config(load_config(args.config)), end="")
+            cfg = load_config(args.config)
+            for note in feasibility(cfg):  # ConfigError past a hard limit
+                print(f"fsd: warning: {note}", file=sys.stderr)
+            print(dump_config(cfg), end="")
             return 0
         path = run(
             args.config,
@@ -155,6 +171,7 @@ def main(argv=None) -> int:
             threads=args.threads,
             progress=args.progress,
             max_wall=args.max_wall,
+            log_every=args.log_every,
         )
     except ConfigError as err:
         print(f"fsd: {err}", file=sys.stderr)

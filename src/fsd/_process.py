@@ -19,6 +19,11 @@ value the user has set in the environment is kept.
   0.37-0.45 s, one step (build + solve) 7.1 s instead of 5.4 s.  The pad
   keeps up to 1 GiB of freed heap mapped; it costs no memory that was not
   in use a moment before.  Nothing changes at N ≤ 1024.
+- ``NUMBA_CACHE_DIR``, only where numba could cache nowhere: an installation
+  that cannot be written (its ``__pycache__`` directories) with a home
+  directory that cannot be written either (numba's user-wide cache) made
+  ``import fsd`` fail ("cannot cache function ...: no locator available").
+  Then the compiled functions are cached in ``<temp dir>/fsd-numba-cache-<uid>``.
 """
 
 from __future__ import annotations
@@ -54,5 +59,42 @@ def _top_pad() -> None:
         pass
 
 
+def _can_write(directory: str) -> bool:
+    """True if a file can be made in ``directory`` (made if missing), as numba's locators test."""
+    import tempfile
+
+    try:
+        os.makedirs(directory, exist_ok=True)
+        with tempfile.TemporaryFile(dir=directory):
+            pass
+        return True
+    except OSError:
+        return False
+
+
+def _numba_cache_dir() -> None:
+    applied["NUMBA_CACHE_DIR"] = None
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return
+    here = os.path.dirname(os.path.abspath(__file__))
+    if _can_write(os.path.join(here, "kernels", "__pycache__")):
+        return  # numba's in-tree cache, the usual case
+    xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    if _can_write(os.path.join(xdg, "numba")):
+        return  # numba's user-wide cache
+    import tempfile
+
+    uid = os.getuid() if hasattr(os, "getuid") else "user"
+    fallback = os.path.join(tempfile.gettempdir(), f"fsd-numba-cache-{uid}")
+    if not _can_write(fallback):
+        return
+    os.environ["NUMBA_CACHE_DIR"] = fallback
+    numba_config = sys.modules.get("numba.core.config")
+    if numba_config is not None:  # numba was imported first: it read the variable already
+        numba_config.CACHE_DIR = fallback
+    applied["NUMBA_CACHE_DIR"] = fallback
+
+
 _wait_policy()
 _top_pad()
+_numba_cache_dir()

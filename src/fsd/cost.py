@@ -269,10 +269,15 @@ def config_cost(cfg, table=None, archived=(), measured=None) -> pd.DataFrame:
     return out
 
 
-def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None) -> str:
+def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None, resimulated=()) -> str:
     """The text ``snakemake cost`` prints: per scene and in total, and the time on ``cores``;
     with ``archived`` (run names the run archive holds), what is left to run, and with
-    ``measured`` (their CPU seconds), how the estimate compares with what they took."""
+    ``measured`` (their CPU seconds), how the estimate compares with what they took.
+    ``resimulated``: archived runs that are simulated all the same (a figure reads
+    their trajectories, which the archive does not keep); they count as left to run."""
+    again = set(resimulated) & set(archived)
+    archived = [n for n in archived if n not in again]
+    measured = {k: v for k, v in (measured or {}).items() if k not in again}
     df = config_cost(cfg, table, archived, measured)
     lines = [
         "expected cost (fsd/data/cost/cost_table.csv; one thread per run, CPU time)",
@@ -306,6 +311,12 @@ def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None) -> 
             f"{done:.2f} CPU hours; left to run: {total - done:.2f} CPU hours"
         )
         total -= done
+    if again:
+        lines.append(
+            f"simulated although in the run archive: {len(again)} runs "
+            f"({', '.join(sorted(again))}): a figure reads their trajectories, which the "
+            "archive does not keep (counted as left to run)"
+        )
     if len(df) and df["measured_estimate_h"].sum():
         m, e = float(df["measured_cpu_h"].sum()), float(df["measured_estimate_h"].sum())
         lines.append(
@@ -325,10 +336,17 @@ def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None) -> 
     return "\n".join(lines)
 
 
-def print_cost_report(cfg, cores: int = 2, log=None, archived=(), measured=None) -> str:
-    """Print :func:`cost_report` (and write it to ``log``); the ``snakemake cost`` rule."""
-    text = cost_report(cfg, cores=cores, archived=archived, measured=measured)
-    print(text)
+def print_cost_report(
+    cfg, cores: int = 2, log=None, archived=(), measured=None, resimulated=()
+) -> str:
+    """Print :func:`cost_report` (and write it to ``log``); the ``snakemake cost`` rule.
+
+    Framed by rules of ``=``, so that it stands out of Snakemake's own lines."""
+    text = cost_report(
+        cfg, cores=cores, archived=archived, measured=measured, resimulated=resimulated
+    )
+    bar = "=" * 78
+    print(f"\n{bar}\nEXPECTED COST OF THIS CONFIGURATION\n{bar}\n{text}\n{bar}\n", flush=True)
     if log is not None:
         with open(log, "w") as fh:
             fh.write(text + "\n")

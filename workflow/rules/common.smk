@@ -20,9 +20,13 @@ from fsd.workflow_config import (
 )
 
 # Without --configfile, read the default config/config.yaml (a `configfile:`
-# directive would be merged key by key with --configfile, mixing two configs).
+# directive would be merged key by key with --configfile, mixing two configs):
+# the working directory's, or the workflow's own (`--directory RUNDIR`).
 if "scenes" not in config:
-    with open("config/config.yaml") as _fh:
+    _default_path = Path("config/config.yaml")
+    if not _default_path.exists():
+        _default_path = Path(workflow.basedir, "config", "config.yaml")
+    with open(_default_path) as _fh:
         _default = yaml.safe_load(_fh)
     _default.update(config)
     config.clear()

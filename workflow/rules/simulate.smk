@@ -13,6 +13,7 @@ rule run_config:
         text=lambda wc: run_config_text(RUNS[f"{wc.scene}/{wc.point}"][1]),
     log:
         "results/logs/configs/{scene}/{point}.log",
+    priority: 10  # the simulations' inputs: at once (see simulate)
     localrule: True
     conda:
         "../envs/fsd.yaml"
@@ -27,7 +28,12 @@ rule simulate:
     less a margin (max_wall_seconds), so it stops with a checkpoint (exit 75)
     before the time limit, and the profile's retries continue it (--resume).
     Exit 3 is a physical failure with the trajectory written (status 'failed'):
-    the job succeeds, the failure is in the log and in results/tables/failures.csv."""
+    the job succeeds, the failure is in the log and in results/tables/failures.csv.
+
+    Snakemake deletes a job's log before it runs, so every attempt is also
+    appended to <log>.attempts, which Snakemake does not manage, and the log
+    begins with the attempts before (an interrupted workflow keeps them).  The
+    run writes a line of progress to the log every minute."""
     input:
         "results/configs/{scene}/{point}.yaml",
     output:
@@ -37,6 +43,10 @@ rule simulate:
     benchmark:
         "results/benchmarks/simulate/{scene}/{point}.tsv"
     threads: lambda wc: run_setting(wc, "threads")
+    # simulations before reductions and figures: the long jobs start first (the
+    # fig_snaps runs, which need no input but their configuration, started last,
+    # 19 minutes into a default run otherwise restored from the run archive)
+    priority: 10
     resources:
         mem_mb=lambda wc: run_setting(wc, "mem_mb"),
         runtime=lambda wc: run_setting(wc, "runtime"),
@@ -44,15 +54,19 @@ rule simulate:
         version=VERSION,
         python=PYTHON,
         max_wall=lambda wc, resources: max_wall_seconds(resources.runtime),
+        attempts=lambda wc: f"results/logs/simulate/{wc.scene}/{wc.point}.log.attempts",
     conda:
         "../envs/fsd.yaml"
     shell:
-        "date -u +'== %F %T UTC: fsd run' >> {log}; "
+        "{{ cat {params.attempts:q} 2>/dev/null || true; }} > {log}; "
+        "{{ date -u +'== %F %T UTC: fsd run'; "
         "NUMBA_NUM_THREADS={threads} OMP_NUM_THREADS={threads} '{params.python}' -m fsd run "
-        "{input} --out {output} --threads {threads} --resume --no-progress "
-        "${{SLURM_JOB_ID:+--max-wall {params.max_wall}}} >> {log} 2>&1 "
+        "{input} --out {output} --threads {threads} --resume --no-progress --log-every 60 "
+        "${{SLURM_JOB_ID:+--max-wall {params.max_wall}}} 2>&1; }} "
+        "| tee -a {params.attempts:q} >> {log} "
         "|| {{ status=$?; [ $status -eq 3 ] || exit $status; "
-        "echo 'a failed run: its trajectory is kept, marked failed' >> {log}; }}"
+        "echo 'a failed run: its trajectory is kept, marked failed' "
+        "| tee -a {params.attempts:q} >> {log}; }}"
 
 
 rule failures:

@@ -214,10 +214,10 @@ def d0_table(rows: pd.DataFrame) -> pd.DataFrame:
                 "D0_err": err,
                 "seeds": n,
                 "resolved": bool(len(ok)) and len(ok) == len(g),
-                "tau_p": float(np.nanmax(use["tau_p"])),
-                "p_corr_lo": float(np.nanmax(use["p_corr_lo"])),
-                "fit_lo": float(np.nanmax(use["fit_lo"])),
-                "fit_hi": float(np.nanmin(use["fit_hi"])),
+                "tau_p": _nan_reduce(np.nanmax, use["tau_p"]),
+                "p_corr_lo": _nan_reduce(np.nanmax, use["p_corr_lo"]),
+                "fit_lo": _nan_reduce(np.nanmax, use["fit_lo"]),
+                "fit_hi": _nan_reduce(np.nanmin, use["fit_hi"]),
                 "D0_early": float(np.mean(use["D0_early"])),
                 "D0_late": float(np.mean(use["D0_late"])),
                 "t_window": float(np.min(use["t_window"])),
@@ -225,6 +225,13 @@ def d0_table(rows: pd.DataFrame) -> pd.DataFrame:
             }
         )
     return pd.DataFrame(out, columns=list(D0_COLUMNS))
+
+
+def _nan_reduce(f, values) -> float:
+    """np.nanmax / np.nanmin of ``values``, NaN (without numpy's "All-NaN slice"
+    warning) when every value is NaN, as for a short run with no fit."""
+    v = np.asarray(values, dtype=float)
+    return float(f(v)) if np.any(~np.isnan(v)) else math.nan
 
 
 def lookup_d0(table: pd.DataFrame, phi: float, B2: float) -> tuple[float, float, str]:

@@ -172,6 +172,16 @@ def _gauss_nodes(kmax, panel=0.6, order=16):
     return k, wk
 
 
+def _rowdot(A, v):
+    """``A @ v`` row by row (numpy's pairwise sum along each row): the value of a row
+    does not depend on how many rows there are.  A BLAS matrix-vector product
+    rounds a row differently with the number of rows (its blocking and threads),
+    so a table of a longer range had other bits at the same nodes, and a run
+    resumed in a fresh process (whose first table had another range) differed
+    from the uninterrupted one in the last bits."""
+    return (A * v[None, :]).sum(axis=1)
+
+
 def wave_functions(r, xi, factor=None, kmax=None):
     """Wave-part functions, shape (3 weights, 8, len(r)).
 
@@ -193,8 +203,8 @@ def wave_functions(r, xi, factor=None, kmax=None):
         g = ws[iw] * fk * wk
         for n in range(4):
             sgn = (3.0 / math.pi) * (-1.0) ** n
-            out[iw, n] = sgn * ((J[n] - J[n + 1]) @ (g * k ** (2 * n)))
-            out[iw, 4 + n] = sgn * (J[n + 2] @ (g * k ** (2 * n + 2)))
+            out[iw, n] = sgn * _rowdot(J[n] - J[n + 1], g * k ** (2 * n))
+            out[iw, 4 + n] = sgn * _rowdot(J[n + 2], g * k ** (2 * n + 2))
     return out
 
 
@@ -237,8 +247,8 @@ def _extra_orders(r, xi):
     out = np.empty((3, 2, r.size))
     for iw in range(3):
         g = ws[iw] * fk * wk
-        out[iw, 0] = (3.0 / math.pi) * ((J4 - J5) @ (g * k**8))
-        out[iw, 1] = (3.0 / math.pi) * (J6 @ (g * k**10))
+        out[iw, 0] = (3.0 / math.pi) * _rowdot(J4 - J5, g * k**8)
+        out[iw, 1] = (3.0 / math.pi) * _rowdot(J6, g * k**10)
     return out
 
 

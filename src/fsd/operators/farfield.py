@@ -225,6 +225,11 @@ def _parameters_cached(L: tuple, tol: float, xi: float) -> PSEParameters:
 
 
 _PLANS: dict = {}
+#: planner flags: FFTW_ESTIMATE makes the plan a function of the shape alone, so
+#: every process computes the same bits (FFTW_MEASURE times candidate algorithms
+#: anew in each process and may pick another one, which broke bitwise resumes
+#: and reruns across processes; its cost: bench/README.md, 2026-12-22)
+FFTW_FLAGS = ("FFTW_ESTIMATE", "FFTW_DESTROY_INPUT")
 
 
 def _plans(shape, threads):
@@ -235,7 +240,7 @@ def _plans(shape, threads):
         cshape = (shape[0], shape[1], shape[2] // 2 + 1, 6)
         rarr = pyfftw.empty_aligned(rshape, dtype="float64")
         carr = pyfftw.empty_aligned(cshape, dtype="complex128")
-        flags = ("FFTW_MEASURE", "FFTW_DESTROY_INPUT")
+        flags = FFTW_FLAGS
         fwd = pyfftw.FFTW(
             rarr, carr, axes=(0, 1, 2), direction="FFTW_FORWARD", threads=threads, flags=flags
         )

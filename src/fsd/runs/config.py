@@ -18,6 +18,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 #: Hydrodynamic model levels, lightest first.
 MODELS = ("none", "farfield", "fsd")
 INTEGRATORS = ("euler", "heun", "adaptive")
+#: the largest effective volume fraction the initial packing makes (fsd.runs.packing.PHI_MAX;
+#: not imported from there, which loads numba)
+PHI_PACKING = 0.55
 
 
 class ConfigError(ValueError):
@@ -238,6 +241,19 @@ class RunConfig(_Strict):
                 "N",
                 "initial.orientations",
             )
+        # what fsd.runs.packing can make: every gap at least min_gap, so the spheres
+        # of radius 1 + min_gap/2 must fit (the same limit random_packing applies)
+        g = self.initial.min_gap
+        phi_eff = self.phi * (1.0 + 0.5 * g) ** 3
+        if phi_eff > PHI_PACKING:
+            raise FieldsError(
+                f"phi = {self.phi} with initial.min_gap = {g} is an effective volume fraction "
+                f"phi*(1 + min_gap/2)^3 = {phi_eff:.4g} above {PHI_PACKING}, more than the "
+                f"initial packing reaches; lower phi (at most "
+                f"{math.floor(PHI_PACKING / (1.0 + 0.5 * g) ** 3 * 1e4) / 1e4}) or min_gap",
+                "phi",
+                "initial.min_gap",
+            )
         a = self.adaptive
         if self.integrator == "adaptive" and not a.dt_min <= self.dt <= a.dt_max:
             raise FieldsError(
@@ -390,14 +406,21 @@ def load_config(path) -> RunConfig:
     """Read and validate a YAML run configuration."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as err:
         raise ConfigError(f"cannot read run configuration {path}: {err.strerror}") from None
+    except UnicodeDecodeError as err:
+        raise ConfigError(
+            f"run configuration {path} is not UTF-8 text (byte {err.start}: "
+            f"{err.object[err.start : err.start + 1]!r}); is it the right file?"
+        ) from None
     try:
         data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
     except yaml.YAMLError as err:
         raise ConfigError(yaml_error(f"run configuration {path}", err)) from None
-    return validate({} if data is None else data, str(path))
+    if data is None:  # an empty file would run every default: a mistake, not a choice
+        raise ConfigError(f"run configuration {path} is empty; give at least one key (e.g. N: 64)")
+    return validate(data, str(path))
 
 
 def dump_config(cfg: RunConfig) -> str:

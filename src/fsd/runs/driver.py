@@ -290,9 +290,9 @@ def parse_duration(text) -> float:
 
 
 class _Stop:
-    """Requests to stop at the end of a step: SIGTERM or SIGINT, or the wall-clock budget.
+    """Requests to stop at the end of a step: SIGTERM, SIGINT or SIGHUP, or the wall-clock budget.
 
-    While a run is in this context the two signals only set a flag (a second
+    While a run is in this context the three signals only set a flag (a second
     one raises KeyboardInterrupt at once; the last checkpoint stays), and
     SIGXFSZ is ignored so that a file-size limit is an OSError, not a kill.
     The budget ``max_wall`` (seconds, counted from the start of ``run``) is
@@ -310,8 +310,10 @@ class _Stop:
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
-            for sig in (signal.SIGTERM, signal.SIGINT):
-                self._old[sig] = signal.signal(sig, self._handler)
+            # SIGHUP: a closed terminal or ssh connection stops a run like SIGTERM
+            for sig in (signal.SIGTERM, signal.SIGINT, getattr(signal, "SIGHUP", None)):
+                if sig is not None:
+                    self._old[sig] = signal.signal(sig, self._handler)
             if hasattr(signal, "SIGXFSZ"):
                 self._old[signal.SIGXFSZ] = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         return self
@@ -741,6 +743,7 @@ def run(
     threads=None,
     progress=None,
     max_wall=None,
+    log_every=None,
 ):
     """Run one simulation; return the path of the complete trajectory.
 
@@ -755,6 +758,10 @@ def run(
     physical failure (overlap, GMRES, NaN, the adaptive step at its floor)
     writes the trajectory up to the failure with ``status = "failed"`` and
     then raises :class:`RunError` (its ``trajectory`` is the file).
+
+    ``log_every`` (seconds): a line of progress on stderr at most this often
+    (simulated time, share done, wall time so far and left), for logs, where
+    a progress bar is no use.
     """
     stop = _Stop(None if max_wall is None else parse_duration(max_wall))
     if isinstance(config, (str, os.PathLike)):
@@ -766,6 +773,8 @@ def run(
     if out is None:
         raise ConfigError("run: give an output path (out=...)")
     out = Path(out)
+    for note in feasibility(cfg):
+        log.warning("%s", note)
     try:
         check_model(cfg.model)
     except (NotImplementedError, ValueError) as err:
@@ -775,30 +784,122 @@ def run(
             f"integrator {cfg.integrator!r} is not available in this version "
             f"(available: {', '.join(IMPLEMENTED_INTEGRATORS)})"
         )
+    _check_output_path(out)
     parts = out.with_name(out.name + ".parts")
-    if force:
-        if parts.exists():
-            shutil.rmtree(parts)
-        if out.exists():
-            out.unlink()
-    elif out.exists() and not resume:
-        raise FileExistsError(f"{out} exists; pass --force to overwrite it")
-    elif parts.exists() and not resume:
-        raise FileExistsError(
-            f"an interrupted run is in {parts}; pass --resume to continue it or --force to discard it"
-        )
-    if resume and out.exists() and not parts.exists():
-        status, reason = trajectory.read_status(out)
-        if status != "complete":
-            # the same configuration fails the same way: say so again
-            raise RunError(-1, math.nan, f"this run failed before: {reason}", trajectory=out)
-        return out  # already complete
-    if threads is not None:
-        import numba
+    lock = _OutputLock(out)  # one run per output, held until this run ends
+    lock.acquire()
+    try:
+        if force:
+            if parts.exists():
+                shutil.rmtree(parts)
+            if out.exists():
+                out.unlink()
+        elif out.exists() and not resume:
+            raise FileExistsError(f"{out} exists; pass --force to overwrite it")
+        elif parts.exists() and not resume:
+            raise FileExistsError(
+                f"an interrupted run is in {parts}; pass --resume to continue it or --force "
+                "to discard it"
+            )
+        if resume and out.exists() and not parts.exists():
+            status, reason, saved = _finished(out)
+            if saved is not None and saved != dump_config(cfg):
+                raise ConfigError(
+                    f"{out} is a finished run of another configuration "
+                    f"({_config_difference(saved, cfg)}); give another --out, or pass --force "
+                    "to replace it"
+                )
+            if status != "complete":
+                # the same configuration fails the same way: say so again
+                raise RunError(-1, math.nan, f"this run failed before: {reason}", trajectory=out)
+            return out  # already complete
+        if threads is not None:
+            import numba
 
-        numba.set_num_threads(int(threads))
-    runner = _Runner(cfg, out, parts, progress, 1 if threads is None else int(threads), stop)
-    return runner.execute(resume)
+            numba.set_num_threads(int(threads))
+        runner = _Runner(cfg, out, parts, progress, 1 if threads is None else int(threads), stop)
+        runner.log_every = None if log_every is None else float(log_every)
+        return runner.execute(resume)
+    finally:
+        lock.release()
+
+
+def _finished(out: Path) -> tuple[str, str, str | None]:
+    """Status, reason and stored configuration of a trajectory (None: made
+    before trajectories stored it); CheckpointError if it cannot be read."""
+    import netCDF4
+
+    try:
+        with netCDF4.Dataset(out) as ds:
+            names = ds.ncattrs()
+            status = str(ds.getncattr("status")) if "status" in names else "complete"
+            reason = str(ds.getncattr("status_reason")) if "status_reason" in names else ""
+            saved = str(ds.getncattr("config")) if "config" in names else None
+    except (OSError, RuntimeError, ValueError) as err:
+        raise CheckpointError(
+            f"cannot read {out}: {_one_line(err)}; it is not a readable trajectory: delete it "
+            "(or pass --force) to run again"
+        ) from None
+    return status, reason, saved
+
+
+#: a run estimated above this many CPU hours is refused (a CPU-year: a typo such as
+#: t_end = 1e300, or N beyond any machine); above WARN_CPU_H it runs with a warning
+MAX_CPU_H = 24.0 * 365.0
+WARN_CPU_H = 24.0
+
+
+def _memory_bytes(N: int, phi: float) -> float:
+    """Peak memory of a run, from bench_solve's peaks at N = 16384 (bench/README.md,
+    2026-12-15): 1.4 GB at φ = 0.1, 2.3 GB at φ = 0.4, less 0.4 GB of interpreter and
+    libraries, linear in N and in φ."""
+    return 0.4e9 + N * (43e3 + 183e3 * phi)
+
+
+def _physical_memory() -> float | None:
+    try:
+        return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def feasibility(cfg: RunConfig) -> list[str]:
+    """Warnings for a run that this machine can do only slowly or nearly out of
+    memory; ConfigError past a hard limit (more memory than the machine has, more
+    than :data:`MAX_CPU_H` CPU hours by the cost table, ``fsd.cost``)."""
+    notes = []
+    mem, have = _memory_bytes(cfg.N, cfg.phi), _physical_memory()
+    if have is not None and mem > have:
+        raise ConfigError(
+            f"field 'N' = {cfg.N}: a run needs about {mem / 1e9:.0f} GB of memory at "
+            f"phi = {cfg.phi}, and this machine has {have / 1e9:.0f} GB"
+        )
+    if have is not None and mem > 0.5 * have:
+        notes.append(
+            f"N = {cfg.N} needs about {mem / 1e9:.1f} GB of memory, more than half of this "
+            f"machine's {have / 1e9:.0f} GB"
+        )
+    integ = cfg.integrator
+    solves = 2.0 / cfg.adaptive.dt_max if integ == "adaptive" else (1 + (integ == "heun")) / cfg.dt
+    if cfg.N * cfg.t_end * solves > 2e6:  # not a few CPU minutes: ask the cost table
+        from ..cost import TABLE_SOLVES, cost_per_time
+
+        s = cfg.squirmer
+        kind = "abp" if s.B1 != 0 and s.tau_r is not None else "shaker" if s.B2 != 0 else "passive"
+        per = cost_per_time(cfg.N, cfg.phi, kind=kind, shear_rate=cfg.shear_rate)
+        cpu_h = per * solves / TABLE_SOLVES * cfg.t_end / 3600.0
+        if not cpu_h <= MAX_CPU_H:
+            raise ConfigError(
+                f"field 't_end' = {cfg.t_end}, field 'N' = {cfg.N}: the run would take about "
+                f"{cpu_h:.3g} CPU hours by the cost table (fsd.cost), more than the "
+                f"{MAX_CPU_H:.0f} this accepts"
+            )
+        if cpu_h > WARN_CPU_H:
+            notes.append(
+                f"the run is estimated at {cpu_h:.0f} CPU hours by the cost table (fsd.cost; "
+                "one thread)"
+            )
+    return notes
 
 
 def _one_line(err: BaseException) -> str:
@@ -807,6 +908,235 @@ def _one_line(err: BaseException) -> str:
 
 #: what a checkpoint or segment that cannot be read raises
 _UNREADABLE = (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile)
+
+
+def _write_advice(err: OSError, parts: Path) -> str:
+    """What to do after a failed write in ``parts``, by its cause."""
+    import errno
+
+    if err.errno == errno.ENOENT:
+        return (
+            f"{parts} was removed while this run was writing to it (by another process?); "
+            "start the run again"
+        )
+    if err.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
+        return f"the output directory is not writable: choose another --out, or make {parts.parent} writable"
+    return (
+        f"the run's data up to its last checkpoint is kept in {parts}: make room (or raise "
+        "the limit) and rerun with --resume"
+    )
+
+
+def _config_difference(saved: str, cfg: RunConfig) -> str:
+    """The fields in which the configuration YAML ``saved`` differs from ``cfg``,
+    e.g. ``'dt' = 0.001 there, 0.002 asked for``."""
+    import yaml
+
+    def flat(d, prefix=""):
+        out = {}
+        for k, v in d.items():
+            if isinstance(v, dict):
+                out.update(flat(v, f"{prefix}{k}."))
+            else:
+                out[prefix + k] = v
+        return out
+
+    try:
+        old = flat(yaml.safe_load(saved) or {})
+    except yaml.YAMLError:
+        return "(the stored configuration cannot be read)"
+    new = flat(cfg.model_dump())
+    diff = [
+        f"{k!r} = {old.get(k, '(absent)')!r} there, {new.get(k, '(absent)')!r} asked for"
+        for k in sorted(set(old) | set(new))
+        if old.get(k, "(absent)") != new.get(k, "(absent)")
+    ]
+    if not diff:
+        return "(the same fields, written differently)"
+    more = f" and {len(diff) - 4} more" if len(diff) > 4 else ""
+    return "; ".join(diff[:4]) + more
+
+
+class OutputLocked(CheckpointError):
+    """Another live process runs into the same output (``<out>.parts.lock``)."""
+
+
+def _process_start(pid: int) -> str:
+    """The start time of process ``pid`` (Linux /proc; "" elsewhere): tells a
+    reused PID from the process that took a lock."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[19]
+    except (OSError, IndexError):
+        return ""
+
+
+def _alive(pid: int, start: str) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # exists, another user's
+        pass
+    return not start or not _process_start(pid) or _process_start(pid) == start
+
+
+class _OutputLock:
+    """One run per output: ``<out>.parts.lock`` holds the PID, host and start
+    time of the process running into ``<out>``.  It is made atomically (a
+    hard link of a complete file), removed when the run ends, and a lock left
+    by a dead process of this host (``kill -9``, a lost node's file seen from
+    that node again) is taken over with a warning.  A lock of another host
+    cannot be checked: the message says which host and process hold it.
+    """
+
+    def __init__(self, out: Path):
+        import socket
+
+        self.path = out.with_name(out.name + ".parts.lock")
+        self.host = socket.gethostname()
+        self.held = False
+        self.made_dirs: list[Path] = []
+
+    def acquire(self) -> None:
+        parent = self.path.parent
+        missing = []
+        d = parent
+        while not d.exists():
+            missing.append(d)
+            d = d.parent
+        try:
+            parent.mkdir(parents=True, exist_ok=True)
+            self.made_dirs = missing
+            me = {"pid": os.getpid(), "host": self.host, "start": _process_start(os.getpid())}
+            tmp = parent / f".{self.path.name}.{self.host}.{os.getpid()}.tmp"
+            tmp.write_text(json.dumps(me))
+        except OSError as err:
+            self.release()
+            raise CheckpointError(
+                f"cannot write in {parent}: {err.strerror or err}; choose another --out, or "
+                "make the directory writable"
+            ) from None
+        try:
+            for _ in range(3):
+                try:
+                    os.link(tmp, self.path)
+                except FileExistsError:
+                    if not self._take_over_stale():
+                        raise
+                    continue
+                except OSError:  # no hard links on this file system
+                    fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+                    with os.fdopen(fd, "w") as f:
+                        f.write(json.dumps(me))
+                self.held = True
+                return
+            raise FileExistsError(self.path)
+        except FileExistsError:
+            holder = self._holder() or {}
+            self.release()
+            raise OutputLocked(
+                f"another run (process {holder.get('pid', '?')} on host "
+                f"{holder.get('host', '?')}) is writing this output (lock {self.path}); wait "
+                "for it to end or stop it (--force does not override a live run); if that "
+                "process is gone, delete the lock file"
+            ) from None
+        finally:
+            tmp.unlink(missing_ok=True)
+
+    def _holder(self) -> dict | None:
+        try:
+            data = json.loads(self.path.read_text())
+            return data if isinstance(data, dict) else None
+        except (OSError, ValueError):
+            return None
+
+    def _take_over_stale(self) -> bool:
+        """Remove a lock of a dead process of this host; True if removed."""
+        holder = self._holder()
+        if holder is None:  # unreadable: being written, or garbage of an old crash
+            try:
+                age = time.time() - self.path.stat().st_mtime
+            except FileNotFoundError:
+                return True
+            if age < 10.0:
+                return False
+        elif holder.get("host") != self.host or _alive(
+            int(holder.get("pid", -1)), str(holder.get("start", ""))
+        ):
+            return False
+        log.warning(
+            "removing the stale lock %s of process %s on %s, which is no longer running",
+            self.path,
+            None if holder is None else holder.get("pid"),
+            None if holder is None else holder.get("host"),
+        )
+        self.path.unlink(missing_ok=True)
+        return True
+
+    def release(self) -> None:
+        if self.held:
+            self.path.unlink(missing_ok=True)
+            self.held = False
+        for d in self.made_dirs:  # made for this run and left empty: as before
+            try:
+                d.rmdir()
+            except OSError:
+                break
+        self.made_dirs = []
+
+
+def _check_output_path(out: Path) -> None:
+    """The output path can be written by netCDF (its name encodes as UTF-8)."""
+    try:
+        str(out.absolute()).encode("utf-8")
+    except UnicodeEncodeError:
+        raise ConfigError(
+            f"output path {os.fsencode(out)!r}: not valid UTF-8, which netCDF needs for the "
+            "trajectory; choose another --out"
+        ) from None
+
+
+class _OutOfSequence(CheckpointError):
+    """A readable segment that does not continue the one before it."""
+
+
+class _Sequence:
+    """Segments in order: each begins at the step where the one before ended
+    (no gap, no overlap), holds only steps of its range, and time increases
+    through them.  ``check(path, arrays)`` one segment after the other;
+    :class:`_OutOfSequence` on the first that does not fit."""
+
+    def __init__(self):
+        self.end_step = None
+        self.last = {"sample_time": -math.inf, "time": -math.inf}
+
+    def check(self, path: Path, z: dict) -> None:
+        rng = z.get("segment_steps")  # absent in segments made before it existed
+        if rng is not None:
+            a, b = int(rng[0]), int(rng[1])
+            if self.end_step is not None and a != self.end_step:
+                what = "a gap" if a > self.end_step else "an overlap"
+                raise _OutOfSequence(
+                    f"segment {path} covers steps {a}-{b}, but the one before it ends at "
+                    f"step {self.end_step} ({what})"
+                )
+            steps = np.asarray(z["sample_step"])
+            if steps.size and (steps.min() < a or steps.max() > b):
+                raise _OutOfSequence(
+                    f"segment {path} holds steps {int(steps.min())}-{int(steps.max())}, "
+                    f"outside its range {a}-{b}"
+                )
+            self.end_step = b
+        for key, last in self.last.items():
+            t = np.asarray(z[key], dtype=np.float64)
+            if t.size and (t[0] <= last or np.any(np.diff(t) <= 0)):
+                raise _OutOfSequence(
+                    f"segment {path}: time runs backwards or repeats ({key} "
+                    f"{float(t[0]):.6g} after {last:.6g})"
+                )
+            if t.size:
+                self.last[key] = float(t[-1])
 
 
 class _Runner:
@@ -822,6 +1152,21 @@ class _Runner:
         self.prev = parts / "checkpoint.prev.npz"  # the one before: a fallback
         self.stop = _Stop(None) if stop is None else stop
         self.failure: dict | None = None
+        self.log_every: float | None = None
+
+    def _log_progress(self, state: State, start: tuple[float, float]) -> None:
+        """One line of progress on stderr: done, wall time so far and (at this rate) left."""
+        now = time.monotonic()
+        t_end = self.cfg.t_end
+        done = state.time - start[1]
+        wall = now - start[0]
+        left = wall / done * (t_end - state.time) if done > 0 else math.nan
+        print(
+            f"fsd: t = {state.time:.6g} of {t_end:g} ({100 * state.time / t_end:.0f} %), "
+            f"step {state.step}, {wall / 60:.1f} min so far, about {left / 60:.1f} min left",
+            file=sys.stderr,
+            flush=True,
+        )
 
     def _initial(self) -> tuple[State, Box]:
         from .packing import random_packing
@@ -841,9 +1186,7 @@ class _Runner:
             _atomic_savez(path, keep_previous, **arrays)
         except OSError as err:
             raise CheckpointError(
-                f"cannot write {path}: {err.strerror or err}; the run's data up to its last "
-                f"checkpoint is kept in {self.parts}: make room (or raise the limit) and rerun "
-                "with --resume"
+                f"cannot write {path}: {err.strerror or err}; {_write_advice(err, self.parts)}"
             ) from None
         self.stop.longest_write = max(self.stop.longest_write, time.monotonic() - t0)
 
@@ -890,8 +1233,8 @@ class _Runner:
                 if saved != dump_config(self.cfg):
                     raise ConfigError(
                         f"the configuration differs from the one the checkpoint in {self.parts} "
-                        "was made with; rerun with the same configuration, or pass --force to "
-                        "start over"
+                        f"was made with ({_config_difference(saved, self.cfg)}); rerun with the "
+                        "same configuration, or pass --force to start over"
                     )
                 rng = np.random.default_rng()
                 rng.bit_generator.state = json.loads(str(z["rng"]))
@@ -927,7 +1270,11 @@ class _Runner:
         path = self._segment(k)
         try:
             with np.load(path) as z:
-                return {name: z[name] for name in (*trajectory.FRAME_VARS, *trajectory.SERIES_VARS)}
+                names = (*trajectory.FRAME_VARS, *trajectory.SERIES_VARS)
+                got = {name: z[name] for name in names}
+                if "segment_steps" in z.files:
+                    got["segment_steps"] = z["segment_steps"]
+                return got
         except _UNREADABLE as err:
             raise CheckpointError(f"cannot read segment {path}: {_one_line(err)}") from None
 
@@ -955,10 +1302,11 @@ class _Runner:
             if problems:
                 raise CheckpointError(f"{'; '.join(problems)}; no readable state: {advice}")
             return None
-        bad = None  # the first segment that cannot be read
+        bad = None  # the first segment that cannot be read, or does not continue the others
+        sequence = _Sequence()
         for k in range(max(point[2] for _, point in found)):
             try:
-                self._read_segment(k)
+                sequence.check(self._segment(k), self._read_segment(k))
             except CheckpointError as err:
                 log.warning("%s", err)
                 problems.append(str(err))
@@ -1014,9 +1362,14 @@ class _Runner:
         return out
 
     def _checkpoint(self, buf, state: State, n_seg: int, complete=False, failure=None) -> int:
-        """Write the buffered records as segment n_seg, then the checkpoint; the new count."""
-        self._write(self._segment(n_seg), **_buffer_arrays(buf, self.cfg.N))
+        """Write the buffered records as segment n_seg, then the checkpoint; the new count.
+
+        A segment carries its step range (``segment_steps``: from the step of
+        the checkpoint before to this one's), which assembly checks."""
+        steps = np.array([self._seg_start, state.step], dtype=np.int64)
+        self._write(self._segment(n_seg), **_buffer_arrays(buf, self.cfg.N), segment_steps=steps)
         self._save_checkpoint(state, n_seg + 1, complete, failure)
+        self._seg_start = state.step
         return n_seg + 1
 
     def _failed(self, err: RunError, buf, state: State, n_seg: int) -> int:
@@ -1036,8 +1389,11 @@ class _Runner:
         cfg = self.cfg
         o = cfg.output
         buf = _empty_buffer()
+        self._seg_start = state.step
         fixed = cfg.integrator != "adaptive"
         bar = tqdm(total=n_steps, initial=state.mark, disable=not self.progress, unit="dt")
+        start = (time.monotonic(), state.time)
+        next_log = start[0]  # a first line at once: the log shows the run is going
         try:
             while True:
                 t_step = time.monotonic()
@@ -1076,6 +1432,9 @@ class _Runner:
                 except RunError as err:
                     return self._failed(err, buf, state, n_seg)
                 bar.update(state.mark - mark)
+                if self.log_every is not None and time.monotonic() >= next_log:
+                    self._log_progress(state, start)
+                    next_log = time.monotonic() + self.log_every
                 stop = self.stop
                 stop.longest_step = max(stop.longest_step, time.monotonic() - t_step)
                 saved = self.sim.on_cadence(state, o.checkpoint_every)
@@ -1105,11 +1464,18 @@ class _Runner:
         )
 
         def chunks():
+            sequence = _Sequence()
             for k in range(n_seg):
-                yield self._read_segment(k)
+                z = self._read_segment(k)
+                sequence.check(self._segment(k), z)
+                yield z
 
         try:
             trajectory.write_trajectory(self.out, cfg.N, attrs, chunks())
+        except _OutOfSequence as err:
+            raise CheckpointError(
+                f"{err}: delete {self.parts} (rm -r) to start this run over, or pass --force"
+            ) from None
         except CheckpointError as err:
             raise CheckpointError(f"{err}; rerun with --resume to redo it") from None
         except (OSError, RuntimeError) as err:  # netCDF/HDF5 report write errors as RuntimeError
