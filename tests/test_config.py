@@ -1,5 +1,6 @@
 """Run configuration: defaults, YAML loading, one clear error per bad input."""
 
+import math
 import re
 from pathlib import Path
 
@@ -182,3 +183,45 @@ def test_adaptive_first_step_defaults_to_dt_max():
     assert validate({"integrator": "euler"}).dt == 1e-3
     with pytest.raises(ConfigError, match="adaptive.dt_max"):
         validate({"integrator": "adaptive", "adaptive": {"dt_max": "big"}})
+
+
+# -- what cannot run is refused before it starts (README, "Reliability") -----------------
+
+
+def test_phi_is_limited_to_what_the_packing_reaches_with_its_gap():
+    from fsd.runs import packing
+    from fsd.runs.config import PHI_PACKING
+
+    assert PHI_PACKING == packing.PHI_MAX
+    # phi = 0.54 at the default gap 0.02 passed, then random_packing refused it
+    with pytest.raises(ConfigError) as exc:
+        validate({"N": 16, "phi": 0.54})
+    msg = str(exc.value)
+    assert "field 'phi' = 0.54" in msg and "'initial.min_gap'" in msg and "0.5338" in msg
+    assert validate({"N": 16, "phi": 0.55, "initial": {"min_gap": 0.0}}).phi == 0.55
+    # the largest phi accepted at the default gap packs, at a small and the default N
+    top = 0.55 / 1.01**3
+    for N in (16, 128):
+        cfg = validate({"N": N, "phi": math.floor(top * 1e4) / 1e4})
+        x, _, box = packing.random_packing(
+            N, cfg.phi, seed=1, min_gap=cfg.initial.min_gap, orientations="random"
+        )
+        assert packing.min_gap(x, box) >= cfg.initial.min_gap
+
+
+def test_memory_and_cpu_beyond_the_machine_are_errors_and_near_it_warnings(monkeypatch):
+    from fsd.runs import driver
+
+    monkeypatch.setattr(driver, "_physical_memory", lambda: 24e9)
+    # N = 10^6 packed for 3 minutes at 0.9 GB and then could not run
+    with pytest.raises(ConfigError, match=r"field 'N' = 1000000: .* about 98 GB .* has 24 GB"):
+        driver.feasibility(validate({"N": 1_000_000, "phi": 0.3}))
+    # t_end = 1e300 ran for ever
+    with pytest.raises(ConfigError, match=r"field 't_end' = 1e\+300.*CPU hours by the cost table"):
+        driver.feasibility(validate({"N": 16, "t_end": 1e300}))
+    # near the limits: a warning with the estimate
+    notes = driver.feasibility(validate({"N": 150_000, "phi": 0.3, "t_end": 0.01}))
+    assert len(notes) == 1 and "15.1 GB of memory, more than half" in notes[0]
+    notes = driver.feasibility(validate({"N": 1024, "phi": 0.4, "t_end": 20000.0}))
+    assert len(notes) == 1 and "CPU hours by the cost table" in notes[0]
+    assert driver.feasibility(validate({"N": 128, "phi": 0.4, "t_end": 40.0})) == []

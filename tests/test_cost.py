@@ -114,3 +114,26 @@ def test_extrapolation_beyond_the_table_ignores_values_lost_in_the_noise():
     # the packaged table: the paper config's N = 8192 runs cost a finite, sane amount
     table = load_cost_table()
     assert cost_per_time(8192, 0.1, table=table) < cost_per_time(1024, 0.1, table=table) * 8**2
+
+
+def test_the_cost_report_counts_archived_runs_a_figure_reads_as_left_to_run(capsys):
+    # the default run said "left to run: 0.00 CPU hours" and then simulated the three
+    # runs of fig_snaps, whose trajectories the archive does not keep
+    from fsd.cost import config_cost, cost_report, print_cost_report
+    from fsd.workflow_config import expand_runs, load_workflow_config
+
+    cfg = load_workflow_config(REPO / "config" / "decider.yaml")
+    names = sorted(expand_runs(cfg))
+    again = names[:2]
+    df = config_cost(cfg).set_index("scene")
+    per_run = df.loc["decider", "cpu_h"] / len(names)  # the runs are alike
+    text = cost_report(cfg, archived=names, resimulated=again)
+    assert f"in the run archive: {len(names) - 2} runs" in text
+    assert f"left to run: {2 * per_run:.2f} CPU hours" in text
+    assert f"simulated although in the run archive: 2 runs ({', '.join(again)})" in text
+    # printed between rules, so that it stands out of Snakemake's lines
+    print_cost_report(cfg, archived=names, resimulated=again)
+    out = capsys.readouterr().out.strip().splitlines()
+    assert (
+        out[0] == out[2] == out[-1] == "=" * 78 and out[1] == "EXPECTED COST OF THIS CONFIGURATION"
+    )

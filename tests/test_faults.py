@@ -547,3 +547,34 @@ def test_import_fsd_works_on_a_read_only_installation(tmp_path):
         text=True,
     )
     assert res.returncode == 0 and "N: 16" in res.stdout, res.stderr[-2000:]
+
+
+# -- the workflow ---------------------------------------------------------------------
+
+
+def test_snakemake_in_another_directory_without_configfile_reads_the_default(tmp_path):
+    # `snakemake --directory RUNDIR` without --configfile: FileNotFoundError
+    # 'config/config.yaml' (the working directory's), now the workflow's own
+    from workflow_helpers import copy_workflow, run_snakemake
+
+    wf = copy_workflow(tmp_path)
+    rundir = tmp_path / "rundir"
+    rundir.mkdir()
+    res = run_snakemake(
+        tmp_path, "-n", "-s", str(wf / "Snakefile"), "--directory", str(rundir), "fig_eta_N"
+    )
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "FileNotFoundError" not in res.stderr and "simulate" in res.stdout + res.stderr
+
+
+def test_log_every_writes_lines_of_progress(tmp_path, capsys):
+    # the simulate logs stayed empty until a run ended (--no-progress)
+    conf = tmp_path / "a.yaml"
+    conf.write_text(yaml.safe_dump(BASE))
+    out = tmp_path / "p.nc"
+    assert main(["run", str(conf), "--out", str(out), "--no-progress", "--log-every", "0"]) == 0
+    lines = [x for x in capsys.readouterr().err.splitlines() if x.startswith("fsd: t = ")]
+    assert len(lines) == 300  # one per step at --log-every 0
+    assert lines[0].startswith("fsd: t = 0.001 of 0.3 (0 %), step 1, ")
+    assert lines[-1].startswith("fsd: t = 0.3 of 0.3 (100 %), step 300, ")
+    assert lines[-1].endswith("about 0.0 min left")

@@ -538,6 +538,11 @@ def test_ci_workflow_end_to_end(tmp_path):
     forced = yaml.safe_load((wf / conf).read_text())
     forced.update(repulsion={"F0": 0.0, "kappa": 100.0}, max_overlap=0.02)
     (wf / conf).write_text(yaml.safe_dump(forced, sort_keys=False))
+    # an earlier, interrupted attempt of the cell: Snakemake deletes the log before the
+    # job runs, and the log must begin with that attempt all the same
+    attempts = wf / "results" / "logs" / "simulate" / f"{cell}.log.attempts"
+    attempts.parent.mkdir(parents=True, exist_ok=True)
+    attempts.write_text("== an earlier attempt\n")
     res = _snakemake(wf, "-j2", "--configfile", "config/ci.yaml", timeout=1800)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     cfg = yaml.safe_load((REPO / "config" / "ci.yaml").read_text())
@@ -555,7 +560,10 @@ def test_ci_workflow_end_to_end(tmp_path):
     failures = pd.read_csv(wf / "results" / "tables" / "failures.csv")
     assert failures["run"].tolist() == [cell]
     assert failures["status_reason"].iloc[0] == reason
-    assert "a failed run" in (wf / "results" / "logs" / "simulate" / f"{cell}.log").read_text()
+    log = (wf / "results" / "logs" / "simulate" / f"{cell}.log").read_text()
+    assert "a failed run" in log and log.startswith("== an earlier attempt\n== ")
+    assert "fsd: t = " in log and " min left" in log  # progress (--log-every)
+    assert attempts.read_text() == log
     wide = pd.read_csv(wf / "results" / "tables" / "fig_visc" / "scalars.csv")
     marked = wide[(wide["phi"] == 0.4) & (wide["B2"] == 0.2) & (wide["shear_rate"] == 1.0)]
     assert marked["status"].tolist() == ["failed"]
