@@ -317,6 +317,18 @@ def test_throughput_quick_runs_and_reports(tmp_path):
     _png_ok(tmp_path / "none.png")
 
 
+def test_fft_planner_compares_the_two_flags(tmp_path):
+    # a check that it runs and reports; ESTIMATE's plans give the same bits every time
+    _script(
+        "fft_planner.py", "--N", 16, "--phi", 0.3, "--repeats", 1, "--applies", 3,
+        "--replans", 3, "--out", tmp_path / "fp", cwd=tmp_path,
+    )  # fmt: skip
+    cols, rows = _rows(tmp_path / "fp.csv")
+    assert [r["flag"] for r in rows] == ["FFTW_MEASURE", "FFTW_ESTIMATE"]
+    assert rows[1]["distinct_results"] == "1" and rows[0]["grid"] == "15x18x15"
+    assert all(float(r["apply_ms_median"]) > 0 for r in rows)
+
+
 # -- the workflow rules ---------------------------------------------------------------
 
 
