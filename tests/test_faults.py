@@ -452,12 +452,36 @@ def test_a_stale_lock_of_a_dead_process_is_taken_over(tmp_path, caplog):
     assert not lock.exists() and (tmp_path / "s.nc").exists()
 
 
-def test_a_lock_of_another_host_is_respected(tmp_path):
+def test_a_lock_of_another_host_is_respected_while_its_heartbeat_lasts(tmp_path, caplog):
     lock = tmp_path / "h.nc.parts.lock"
     lock.write_text(json.dumps({"pid": 1, "host": "elsewhere", "start": ""}))
     with pytest.raises(driver.OutputLocked, match="process 1 on host elsewhere"):
         run(BASE, tmp_path / "h.nc", force=True)
     assert lock.exists() and not (tmp_path / "h.nc.parts").exists()
+    # not renewed for longer than STALE_AFTER: a lost node; its resubmitted job goes on
+    old = time.time() - driver._OutputLock.STALE_AFTER - 60
+    os.utime(lock, (old, old))
+    with caplog.at_level(logging.WARNING, logger="fsd.runs.driver"):
+        run(BASE, tmp_path / "h.nc", force=True)
+    assert "stale lock" in caplog.text and "on elsewhere" in caplog.text
+    assert not lock.exists() and (tmp_path / "h.nc").exists()
+
+
+def test_a_run_renews_its_lock(tmp_path, monkeypatch):
+    monkeypatch.setattr(driver._OutputLock, "HEARTBEAT", 0.0)
+    seen = []
+    real = driver.Simulation.advance
+
+    def watching(self, state, ev):
+        lock = tmp_path / "r.nc.parts.lock"
+        if state.step in (10, 250):
+            seen.append(lock.stat().st_mtime_ns)
+            os.utime(lock, (0, 0))  # as if the last renewal was long ago
+        return real(self, state, ev)
+
+    monkeypatch.setattr(driver.Simulation, "advance", watching)
+    run(BASE, tmp_path / "r.nc")
+    assert len(seen) == 2 and seen[1] > 0  # renewed after it was set back at step 10
 
 
 # -- input that cannot run: refused before the first step, in one line --------------------

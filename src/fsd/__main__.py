@@ -5,8 +5,9 @@
 Exit status of ``run``: 0 complete; 2 bad input (configuration, existing
 output); 3 a physical failure (overlap, GMRES, NaN, adaptive step at its
 floor), the trajectory up to it written with ``status = "failed"``; 4 a
-checkpoint, segment or output that cannot be read or written (the message
-names it and says what to do); 75 stopped on SIGTERM, SIGINT or ``--max-wall``
+checkpoint, segment or output that cannot be read or written, or an output
+another live run holds (the message names it and says what to do); 75
+stopped on SIGTERM, SIGINT, SIGHUP or ``--max-wall``
 after a checkpoint (continue with ``--resume``); 130 stopped at once by a
 second SIGINT/SIGTERM (the last periodic checkpoint is kept).
 """

@@ -819,6 +819,7 @@ def run(
             numba.set_num_threads(int(threads))
         runner = _Runner(cfg, out, parts, progress, 1 if threads is None else int(threads), stop)
         runner.log_every = None if log_every is None else float(log_every)
+        runner.lock = lock
         return runner.execute(resume)
     finally:
         lock.release()
@@ -985,10 +986,18 @@ class _OutputLock:
     """One run per output: ``<out>.parts.lock`` holds the PID, host and start
     time of the process running into ``<out>``.  It is made atomically (a
     hard link of a complete file), removed when the run ends, and a lock left
-    by a dead process of this host (``kill -9``, a lost node's file seen from
-    that node again) is taken over with a warning.  A lock of another host
-    cannot be checked: the message says which host and process hold it.
+    by a dead process of this host (``kill -9``) is taken over with a warning.
+    A process of another host cannot be checked, so the holder renews the
+    lock's modification time every :data:`HEARTBEAT` seconds while it runs: a
+    lock of another host is taken over only when that heartbeat is older than
+    :data:`STALE_AFTER` (a node lost, its job resubmitted elsewhere); until
+    then the message says which host and process hold it.
     """
+
+    #: seconds between renewals of the lock's modification time
+    HEARTBEAT = 60.0
+    #: a lock of another host not renewed for this long is stale
+    STALE_AFTER = 900.0
 
     def __init__(self, out: Path):
         import socket
@@ -1052,27 +1061,41 @@ class _OutputLock:
             return None
 
     def _take_over_stale(self) -> bool:
-        """Remove a lock of a dead process of this host; True if removed."""
+        """Remove a lock of a dead process of this host, or of another host whose
+        heartbeat stopped; True if removed."""
         holder = self._holder()
+        try:
+            age = time.time() - self.path.stat().st_mtime
+        except FileNotFoundError:
+            return True
         if holder is None:  # unreadable: being written, or garbage of an old crash
-            try:
-                age = time.time() - self.path.stat().st_mtime
-            except FileNotFoundError:
-                return True
             if age < 10.0:
                 return False
-        elif holder.get("host") != self.host or _alive(
-            int(holder.get("pid", -1)), str(holder.get("start", ""))
-        ):
+        elif holder.get("host") != self.host:
+            if age < self.STALE_AFTER:
+                return False
+        elif _alive(int(holder.get("pid", -1)), str(holder.get("start", ""))):
             return False
         log.warning(
-            "removing the stale lock %s of process %s on %s, which is no longer running",
+            "removing the stale lock %s of process %s on %s, which is no longer running "
+            "(its lock was last renewed %.0f s ago)",
             self.path,
             None if holder is None else holder.get("pid"),
             None if holder is None else holder.get("host"),
+            age,
         )
         self.path.unlink(missing_ok=True)
         return True
+
+    def touch(self) -> None:
+        """The heartbeat: renew the lock's modification time (at most every HEARTBEAT s)."""
+        now = time.monotonic()
+        if self.held and now - getattr(self, "_touched", -math.inf) >= self.HEARTBEAT:
+            self._touched = now
+            try:
+                os.utime(self.path)
+            except OSError:
+                pass
 
     def release(self) -> None:
         if self.held:
@@ -1153,6 +1176,7 @@ class _Runner:
         self.stop = _Stop(None) if stop is None else stop
         self.failure: dict | None = None
         self.log_every: float | None = None
+        self.lock: _OutputLock | None = None
 
     def _log_progress(self, state: State, start: tuple[float, float]) -> None:
         """One line of progress on stderr: done, wall time so far and (at this rate) left."""
@@ -1432,6 +1456,8 @@ class _Runner:
                 except RunError as err:
                     return self._failed(err, buf, state, n_seg)
                 bar.update(state.mark - mark)
+                if self.lock is not None:
+                    self.lock.touch()
                 if self.log_every is not None and time.monotonic() >= next_log:
                     self._log_progress(state, start)
                     next_log = time.monotonic() + self.log_every
