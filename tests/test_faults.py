@@ -441,6 +441,23 @@ def test_a_second_run_on_a_live_output_is_refused_even_with_force(tmp_path, refe
     assert not (tmp_path / "l.nc.parts.lock").exists()
 
 
+def test_parts_removed_under_a_run_is_said_so(tmp_path, monkeypatch):
+    # the message was "make room (or raise the limit)", as for a full disk
+    real = driver.Simulation.advance
+
+    def removing(self, state, ev):
+        if state.step == 50:
+            shutil.rmtree(tmp_path / "g.nc.parts")
+        return real(self, state, ev)
+
+    monkeypatch.setattr(driver.Simulation, "advance", removing)
+    with pytest.raises(CheckpointError) as exc:
+        run(BASE, tmp_path / "g.nc")
+    msg = str(exc.value)
+    assert "was removed while this run was writing to it" in msg and "make room" not in msg
+    assert not (tmp_path / "g.nc.parts.lock").exists()  # released
+
+
 def test_a_stale_lock_of_a_dead_process_is_taken_over(tmp_path, caplog):
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
