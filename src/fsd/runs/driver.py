@@ -15,9 +15,13 @@ Faults (README, "Reliability"): the checkpoint before the newest is kept as
 the segment it was the first to need, warns and continues from the previous
 one (bitwise the same result), and says what to delete when no state is
 readable (:class:`CheckpointError`, also for a write that fails, e.g. at a
-file-size limit).  SIGTERM, SIGINT and the ``max_wall`` budget stop a run at
-the end of the step in progress, with a segment and a checkpoint
-(:class:`RunStopped`).  A physical failure (:class:`RunError`) keeps what
+file-size limit).  SIGTERM, SIGINT, SIGHUP and the ``max_wall`` budget stop a
+run at the end of the step in progress, with a segment and a checkpoint
+(:class:`RunStopped`).  Each segment carries its step range, and a resume or
+the assembly refuses segments with a gap, an overlap or time running
+backwards; a resume refuses a checkpoint or finished trajectory of another
+configuration.  One run per output: ``<out>.parts.lock`` (:class:`_OutputLock`)
+holds the PID and host of the run while it runs.  A physical failure (:class:`RunError`) keeps what
 was recorded up to it: the trajectory is written with the global attribute
 ``status = "failed"`` and a ``status_reason``; complete runs have
 ``status = "complete"``.
