@@ -209,6 +209,17 @@ def test_phi_is_limited_to_what_the_packing_reaches_with_its_gap():
         assert packing.min_gap(x, box) >= cfg.initial.min_gap
 
 
+def test_a_workflow_with_phi_beyond_the_packing_is_refused_when_read():
+    # it passed the dry run, then every job failed in random_packing
+    from fsd.workflow_config import WorkflowConfigError, expand_runs, load_workflow_config
+
+    repo = Path(__file__).resolve().parents[1]
+    cfg = yaml.safe_load((repo / "config" / "ci.yaml").read_text())
+    cfg["scenes"]["shakers"]["phi"] = [0.1, 0.54]
+    with pytest.raises(WorkflowConfigError, match=r"scenes.shakers.*phi\*\(1 \+ min_gap/2\)"):
+        expand_runs(load_workflow_config(cfg))
+
+
 def test_memory_and_cpu_beyond_the_machine_are_errors_and_near_it_warnings(monkeypatch):
     from fsd.runs import driver
 
