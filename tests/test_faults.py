@@ -6,6 +6,13 @@ segment and a file-size limit must each lose nothing that was checkpointed
 and, after ``--resume``, give bitwise the trajectory of an uninterrupted run.
 A physical failure (overlap) writes the trajectory up to it, marked
 ``status = "failed"``, and the tables carry that status.
+
+Also (issue 32): the same bits in every process (FFT plans, the real-space
+table), resumes that check the configuration and the sequence of segments
+they resume, one run per output (a lock), SIGHUP, and one line with a
+documented exit status for bad configuration files, output paths, truncated
+trajectories, a read-only output directory or installation, and the workflow
+run from another directory.
 """
 
 import json
