@@ -102,6 +102,12 @@ def _figure_runs():
     return sorted(names)
 
 
+def trajectory_runs():
+    """Runs whose trajectories a figure reads (fig_snaps): simulated even when the
+    run archive holds their tables (it keeps no trajectories)."""
+    return {n for fig in CFG.figures for n in figure_runs(fig).get("runs", [])}
+
+
 FIGURE_RUNS = _figure_runs()  # every run some figure reads
 D0_RUNS = CFG.d0_runs()  # the long rest runs behind the D0 table (fsd.analysis.d0)
 if CFG.archived_only:

@@ -16,13 +16,7 @@ rule cost:
         from fsd.runs.archive import archived_cpu_seconds
 
         measured = archived_cpu_seconds(ARCHIVE, ARCHIVED) if ARCHIVED else {}
-        # runs whose trajectories a figure reads (fig_snaps) are simulated even when archived
-        trajectories = {n for fig in CFG.figures for n in figure_runs(fig).get("runs", [])}
         print_cost_report(
-            CFG,
-            cores=workflow.cores or 1,
-            log=log[0],
-            archived=ARCHIVED,
-            measured=measured,
-            resimulated=trajectories,
+            CFG, cores=workflow.cores or 1, log=log[0], archived=ARCHIVED,
+            measured=measured, resimulated=trajectory_runs(),
         )
