@@ -5,8 +5,9 @@
 Exit status of ``run``: 0 complete; 2 bad input (configuration, existing
 output); 3 a physical failure (overlap, GMRES, NaN, adaptive step at its
 floor), the trajectory up to it written with ``status = "failed"``; 4 a
-checkpoint, segment or output that cannot be read or written (the message
-names it and says what to do); 75 stopped on SIGTERM, SIGINT or ``--max-wall``
+checkpoint, segment or output that cannot be read or written, or an output
+another live run holds (the message names it and says what to do); 75
+stopped on SIGTERM, SIGINT, SIGHUP or ``--max-wall``
 after a checkpoint (continue with ``--resume``); 130 stopped at once by a
 second SIGINT/SIGTERM (the last periodic checkpoint is kept).
 """
@@ -31,6 +32,12 @@ def _parser() -> argparse.ArgumentParser:
         metavar="DURATION",
         help="wall-clock budget (3600, 90m, 2h, 1h30m): stop with a checkpoint before it "
         "runs out (exit status 75; continue with --resume)",
+    )
+    r.add_argument(
+        "--log-every",
+        metavar="SECONDS",
+        type=float,
+        help="a line of progress on stderr at most this often (for logs)",
     )
     bar = r.add_mutually_exclusive_group()
     bar.add_argument("--progress", dest="progress", action="store_true", default=None)
@@ -123,7 +130,14 @@ def main(argv=None) -> int:
     if args.command == "archive":
         return _archive(args)
     from .runs.config import ConfigError, dump_config, load_config
-    from .runs.driver import EXIT_STOPPED, CheckpointError, RunError, RunStopped, run
+    from .runs.driver import (
+        EXIT_STOPPED,
+        CheckpointError,
+        RunError,
+        RunStopped,
+        feasibility,
+        run,
+    )
 
     if args.command == "cost":
         from .cost import cost_report
@@ -145,7 +159,10 @@ def main(argv=None) -> int:
         return 0
     try:
         if args.command == "check":
-            print(dump_config(load_config(args.config)), end="")
+            cfg = load_config(args.config)
+            for note in feasibility(cfg):  # ConfigError past a hard limit
+                print(f"fsd: warning: {note}", file=sys.stderr)
+            print(dump_config(cfg), end="")
             return 0
         path = run(
             args.config,
@@ -155,6 +172,7 @@ def main(argv=None) -> int:
             threads=args.threads,
             progress=args.progress,
             max_wall=args.max_wall,
+            log_every=args.log_every,
         )
     except ConfigError as err:
         print(f"fsd: {err}", file=sys.stderr)

@@ -17,5 +17,6 @@ rule cost:
 
         measured = archived_cpu_seconds(ARCHIVE, ARCHIVED) if ARCHIVED else {}
         print_cost_report(
-            CFG, cores=workflow.cores or 1, log=log[0], archived=ARCHIVED, measured=measured
+            CFG, cores=workflow.cores or 1, log=log[0], archived=ARCHIVED,
+            measured=measured, resimulated=trajectory_runs(),
         )
