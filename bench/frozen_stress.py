@@ -88,6 +88,9 @@ def main(argv=None):
     ap.add_argument("--frames", type=int, default=3, help="frames per run, from the second half")
     ap.add_argument("--out", type=Path, default=Path("results/bench/frozen_stress.csv"))
     args = ap.parse_args(argv)
+    missing = [str(p) for p in args.runs if not p.is_file()]
+    if missing:
+        ap.error(f"no such trajectory: {', '.join(missing)}")
     rows = []
     for path, k, t, x, box, cfg in (r for p in args.runs for r in frozen_rows(p, args.frames)):
         row = {"run": path.stem, "frame": k, "time": t, "phi": cfg.phi, **compare(x, box, cfg)}
