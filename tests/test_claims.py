@@ -152,8 +152,8 @@ def test_passive_phi_m_value_claim_uses_the_kd_fit():
         assert r["verdict"] == expect
 
 
-def test_passive_scan_finds_the_shear_rate_where_the_paper_phi_m_holds():
-    """One KD fit per shear rate: the claim takes the best rate, and says which."""
+def test_passive_scan_tests_every_shear_rate():
+    """One KD fit per shear rate: the paper gives no rate, so every rate must hold (no best pick)."""
     from fsd.analysis.theory import krieger_dougherty
 
     phis = np.array([0.1, 0.2, 0.3, 0.4, 0.45])
@@ -165,13 +165,49 @@ def test_passive_scan_finds_the_shear_rate_where_the_paper_phi_m_holds():
                 rows.append(_row(p, 0.0, gd=gd, eta_r=(e, 0.002 * e)))
         return pd.DataFrame(rows)
 
-    r = _one("visc.phi_m_scan", {"fig_passive_scan": {"scalars": table({0.1: 0.66, 1.0: 0.60})}})
-    assert r["verdict"] == "reproduced"
-    assert r["statistic"] == pytest.approx(0.66, abs=1e-4)
-    assert "best γ̇ = 0.1" in r["where"] and "γ̇=1: 0.600" in r["where"]
-    r = _one("visc.phi_m_scan", {"fig_passive_scan": {"scalars": table({0.1: 0.58, 1.0: 0.60})}})
+    r = _one("visc.phi_m_scan", {"fig_passive_scan": {"scalars": table({0.1: 0.66, 1.0: 0.65})}})
+    assert r["verdict"] == "reproduced" and r["points"] == 2
+    r = _one("visc.phi_m_scan", {"fig_passive_scan": {"scalars": table({0.1: 0.66, 1.0: 0.55})}})
     assert r["verdict"] == "contradicted"
-    assert r["statistic"] == pytest.approx(0.60, abs=1e-4)  # the closest of the two
+    assert r["statistic"] == pytest.approx(0.55, abs=1e-4)  # the rate that fails decides
+    assert "γ̇ = 1," in r["where"]
+
+
+def test_a_missing_error_gives_no_verdict():
+    """NaN or missing errors are not zero: the point is 'not resolved', and the note says why."""
+    for err in (math.nan, None):
+        t = _rest_table(1.5, 0.05)
+        t["Phi0_over_iso_err"] = t["Phi0_over_iso_err"].astype(object)
+        t.loc[0, "Phi0_over_iso_err"] = err
+        t["Phi0_over_iso_err"] = t["Phi0_over_iso_err"].astype(float)
+        r = _one("phi_edi0.enhanced", {"fig_phi_edi0": {"scalars": t}})
+        assert r["verdict"] == "not resolved", r
+        assert "without an error" in r["note"]
+        assert not np.isfinite(r["z"])
+    # a contradiction elsewhere still decides: a missing error does not hide it
+    t = _rest_table(1.5, 0.05)
+    t.loc[0, "Phi0_over_iso_err"] = math.nan
+    t.loc[1, "Phi0_over_iso"] = 0.5
+    assert _one("phi_edi0.enhanced", {"fig_phi_edi0": {"scalars": t}})["verdict"] == "contradicted"
+    # a slope through points of which one lacks its error: no number, no verdict
+    t = _rest_table(1.5, 0.05)
+    t.loc[t["phi"] == 0.4, "Phi0_over_iso"] = 1.9
+    t.loc[0, "Phi0_over_iso_err"] = math.nan
+    r = _one("phi_edi0.rises", {"fig_phi_edi0": {"scalars": t}})
+    assert r["verdict"] == "not resolved" and "without an error" in r["note"]
+
+
+def test_a_poor_fit_carries_its_chi2_and_a_larger_error():
+    """Slopes report χ²/dof; scatter beyond the errors inflates the error by √(χ²/dof)."""
+    x = np.array([0.1, 0.2, 0.3, 0.4])
+    s, e, c2 = K._slope(x, 1 + x, np.full(4, 0.01), True)
+    assert s == pytest.approx(1.0) and c2 == pytest.approx(0.0, abs=1e-12)
+    e0 = e
+    y = 1 + x + np.array([0.05, -0.05, 0.05, -0.05])  # 5σ scatter about the line
+    s, e, c2 = K._slope(x, y, np.full(4, 0.01), True)
+    assert c2 > 10
+    assert e == pytest.approx(e0 * math.sqrt(c2))
+    assert K.birge(1.0, 0.5, 2) == (1.0, 0.25)  # χ²/dof < 1: the error is not shrunk
 
 
 def test_every_figure_of_the_paper_has_a_claim():

@@ -43,6 +43,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .estimate import Estimate
 from .steady import ensemble_settled
 from .tables import RUN_KEYS, average_seeds
 from .theory import (
@@ -81,6 +82,17 @@ Z_DECIDE = 2.0
 PAPER_ALPHA = {1: 3.3, -1: 3.7}
 #: fig:eta-N (appendix): η_r ± standard deviation of the time series at N = 8192.
 PAPER_ETA_N = {"pullers": (1.396, 0.078), "pushers": (1.451, 0.062), "abps": (1.336, 0.028)}
+
+
+#: The one tolerance rule for the paper's "≈" and "small" (workflow/README.md):
+#: ≈ x holds within TOLERANCE·|x|; ≈ 0 within TOLERANCE times the claim's unit
+#: (the scale of the quantity it is normalised by, given with the claim).
+TOLERANCE = 0.1
+
+
+def _tol(target: float, unit: float = 1.0) -> float:
+    """Tolerance of "≈ target" by :data:`TOLERANCE` (``unit`` where the target is 0)."""
+    return TOLERANCE * (abs(target) if target else abs(unit))
 
 
 class NoData(Exception):
@@ -133,6 +145,9 @@ class Evidence:
     effect: float | None = None
     quantity: str | None = None
     settled: bool = True
+    #: χ²/dof of the fit behind the number (NaN: no fit); its error is already
+    #: inflated by the Birge ratio √(χ²/dof) where that exceeds 1 (:func:`birge`)
+    chi2_dof: float = math.nan
 
     @property
     def z(self) -> float:
@@ -184,7 +199,9 @@ class ClaimData:
         self.tables = {}
         bad = set()
         if runs is not None and len(runs):
-            runs = _with_point_names(runs)
+            from .tables import cover_errors
+
+            runs = _with_point_names(cover_errors(runs))
             if "status" in runs.columns:
                 bad = set(runs.loc[_failed(runs["status"]), "_run"])
                 runs = runs[~runs["_run"].isin(bad)]
@@ -314,7 +331,7 @@ def _with_pe(df: pd.DataFrame) -> pd.DataFrame:
 
 def _v(row, q):
     v = float(row[q]) if q in row and pd.notna(row[q]) else math.nan
-    e = float(row[f"{q}_err"]) if f"{q}_err" in row and pd.notna(row[f"{q}_err"]) else 0.0
+    e = float(row[f"{q}_err"]) if f"{q}_err" in row and pd.notna(row[f"{q}_err"]) else math.nan
     return v, e
 
 
@@ -339,31 +356,62 @@ def _near(g: pd.DataFrame, target: float, col: str = "_pe", decades: float = 0.5
     return g.iloc[i] if d[i] <= decades else None
 
 
-def _slope(x, y, sy):
-    """Weighted least-squares slope and its error (errors of y as absolute weights)."""
+def birge(err: float, chi2: float, dof: int) -> tuple[float, float]:
+    """(error, χ²/dof) of a weighted fit: the error times the Birge ratio √(χ²/dof)
+    where that exceeds 1 (the points scatter more than their errors say), else as is."""
+    if dof < 1 or not np.isfinite(chi2):
+        return err, math.nan
+    r = chi2 / dof
+    return err * math.sqrt(max(1.0, r)), r
+
+
+def _slope(x, y, sy, with_chi2=False):
+    """Weighted least-squares slope and its error (errors of y as absolute weights).
+
+    The error is inflated by the Birge ratio (:func:`birge`) when the points
+    scatter more than their errors; with a missing error among the points it
+    is NaN (no verdict on a missing error), and so is it for an unweighted
+    fit through two points (no scatter to measure).  ``with_chi2``: also
+    return χ²/dof.
+    """
     x, y, sy = (np.asarray(a, dtype=float) for a in (x, y, sy))
     if x.size < 2 or np.ptp(x) == 0:
         raise NoData("fewer than two points for a slope")
-    w = 1.0 / np.where(sy > 0, sy, np.nan) ** 2
-    if not np.all(np.isfinite(w)):
-        w = np.ones_like(x)  # errors missing: unweighted, error from the scatter
-        sy = None
     X = np.column_stack([x, np.ones_like(x)])
+    dof = x.size - 2
+    if not np.all(np.isfinite(sy) & (sy > 0)):
+        w = np.ones_like(x)
+        beta = np.linalg.lstsq(X, y, rcond=None)[0]
+        res = float(np.sum((y - X @ beta) ** 2))
+        cov = np.linalg.inv(X.T @ X) * (res / dof if dof > 0 else math.nan)
+        err = math.nan if not np.all(np.isfinite(sy)) else math.sqrt(max(cov[0, 0], 0.0))
+        out = (float(beta[0]), err)
+        return (*out, math.nan) if with_chi2 else out
+    w = 1.0 / sy**2
     cov = np.linalg.inv(X.T @ (w[:, None] * X))
     beta = cov @ X.T @ (w * y)
-    if sy is None:
-        dof = max(x.size - 2, 1)
-        cov = cov * float(np.sum(w * (y - X @ beta) ** 2)) / dof
-    return float(beta[0]), float(math.sqrt(max(cov[0, 0], 0.0)))
+    chi2 = float(np.sum(w * (y - X @ beta) ** 2))
+    err, r = birge(float(math.sqrt(max(cov[0, 0], 0.0))), chi2, dof)
+    out = (float(beta[0]), err)
+    return (*out, r) if with_chi2 else out
 
 
-def _ev(value, margin, err, where, runs, effect=None, quantity=None):
-    return Evidence(float(value), float(margin), float(err), where, tuple(runs), effect, quantity)
+def _ev(value, margin, err, where, runs, effect=None, quantity=None, chi2_dof=math.nan):
+    return Evidence(
+        float(value),
+        float(margin),
+        float(err),
+        where,
+        tuple(runs),
+        effect,
+        quantity,
+        chi2_dof=float(chi2_dof),
+    )
 
 
-def _value_test(v, e, target, tol, where, runs, quantity=None):
+def _value_test(v, e, target, tol, where, runs, quantity=None, chi2_dof=math.nan):
     """Margin of a value test: tolerance minus the distance from the target."""
-    return _ev(v, tol - abs(v - target), e, where, runs, tol, quantity)
+    return _ev(v, tol - abs(v - target), e, where, runs, tol, quantity, chi2_dof)
 
 
 def _need(evs, why="no parameter point in the claim's range"):
@@ -411,8 +459,9 @@ def _phi_edi0_rises(d):
     for b2, g in r.groupby("B2"):
         if g["phi"].nunique() < 2:
             continue
-        s, e = _slope(g["phi"], g["Phi0_over_iso"], g["Phi0_over_iso_err"])
-        out.append(_ev(s, s, e, f"B2={b2:g}", _runs(*[x for _, x in g.iterrows()])))
+        s, e, c2 = _slope(g["phi"], g["Phi0_over_iso"], g["Phi0_over_iso_err"], True)
+        runs = _runs(*[x for _, x in g.iterrows()])
+        out.append(_ev(s, s, e, f"B2={b2:g}", runs, None, "Phi0_over_iso", c2))
     return _need(out)
 
 
@@ -467,9 +516,9 @@ def _loglog_slopes(s, q, lo, hi, target, tol):
         ok = np.isfinite(v) & (v > 0)
         if ok.sum() < 2:
             continue
-        k, ek = _slope(np.log(g["_pe"][ok]), np.log(v[ok]), e[ok] / v[ok])
+        k, ek, c2 = _slope(np.log(g["_pe"][ok]), np.log(v[ok]), e[ok] / v[ok], True)
         runs = _runs(*[x for _, x in g[ok].iterrows()])
-        out.append(_value_test(k, ek, target, tol, f"φ={phi:g}, B2={b2:g}", runs, q))
+        out.append(_value_test(k, ek, target, tol, f"φ={phi:g}, B2={b2:g}", runs, q, c2))
     if not out:
         raise NoData(f"fewer than two points per family at {lo:g} ≤ Pe ≤ {hi:g}")
     return out
@@ -556,10 +605,11 @@ def _visc_phi_stronger(d):
         pts = sorted((phi, v, e, r) for (phi, bb), (v, e, r) in t.items() if bb == b2)
         if len(pts) < 2:
             continue
-        s, es = _slope([p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts])
+        s, es, c2 = _slope([p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts], True)
         phis = np.array([p[0] for p in pts])
         eff = _slope(phis, [_kd_thinning(p, np.sign(b2)) for p in phis], np.ones(len(pts)))[0]
-        out.append(_ev(s, s, es, f"B2={b2:g}", sum((p[3] for p in pts), ()), eff, "eta_r"))
+        runs = sum((p[3] for p in pts), ())
+        out.append(_ev(s, s, es, f"B2={b2:g}", runs, eff, "eta_r", c2))
     return _need(out)
 
 
@@ -571,16 +621,18 @@ def _passive_phi_m(d):
     m = p.groupby("phi").agg(v=("eta_r", "mean"), e=("eta_r_err", "mean"))
     sig = m["e"].to_numpy() if np.all(m["e"].to_numpy() > 0) else None
     try:
-        est, _ = fit_phi_m(m.index.to_numpy(), m["v"].to_numpy(), sig)
+        est, chi2 = fit_phi_m(m.index.to_numpy(), m["v"].to_numpy(), sig)
     except (ValueError, RuntimeError) as err:
         raise NoData(f"passive KD fit failed: {err}") from None
-    return est, _runs(*[r for _, r in p.iterrows()])
+    err, c2 = birge(est.stderr, chi2, len(m) - 1) if sig is not None else (est.stderr, math.nan)
+    return Estimate(est.value, err, est.n_eff), _runs(*[r for _, r in p.iterrows()]), c2
 
 
 def _visc_phi_m(d):
-    est, runs = _passive_phi_m(d)
+    est, runs, c2 = _passive_phi_m(d)
+    where = f"passive, α = 2.5, every γ̇ of the scene; fit χ²/dof = {c2:.3g}"
     return [
-        _value_test(est.value, est.stderr, PAPER_PHI_M, 0.03, "passive, α = 2.5", runs, "eta_r")
+        _value_test(est.value, est.stderr, PAPER_PHI_M, _tol(PAPER_PHI_M), where, runs, "eta_r", c2)
     ]
 
 
@@ -602,14 +654,17 @@ def _passive_scan_phi_m(d):
     evs = []
     for r in scan.itertuples():
         runs = _runs(*[row for _, row in p[p["shear_rate"] == r.shear_rate].iterrows()])
-        where = f"passive, α = 2.5, best γ̇ = {r.shear_rate:g} (all: {listing})"
-        evs.append(_value_test(r.phi_m, r.phi_m_err, PAPER_PHI_M, 0.03, where, runs, "eta_r"))
-    return [max(evs, key=lambda e: e.z if np.isfinite(e.z) else -math.inf)]
+        err, c2 = birge(r.phi_m_err, r.chi2, int(r.n_phi) - 1)
+        where = f"passive, α = 2.5, γ̇ = {r.shear_rate:g}, fit χ²/dof = {c2:.3g} (all: {listing})"
+        evs.append(
+            _value_test(r.phi_m, err, PAPER_PHI_M, _tol(PAPER_PHI_M), where, runs, "eta_r", c2)
+        )
+    return evs
 
 
 def _visc_alpha(sign):
     def compute(d):
-        est_m, runs_m = _passive_phi_m(d)
+        est_m, runs_m, _ = _passive_phi_m(d)
         s = _pe_rows(d, "fig_visc")
         s = s[np.sign(s["B2"]) == sign]
         rows = [r for (_phi, _b2), g in _families(s) for r in [_near(g, 1.0)] if r is not None]
@@ -618,16 +673,16 @@ def _visc_alpha(sign):
         phi = np.array([r["phi"] for r in rows])
         eta = np.array([r["eta_r"] for r in rows])
         sig = np.array([r["eta_r_err"] for r in rows])
+        weighted = bool(np.all(np.isfinite(sig) & (sig > 0)))
         try:
-            est, _ = fit_alpha(phi, eta, sig if np.all(sig > 0) else None, phi_m=est_m.value)
+            est, chi2 = fit_alpha(phi, eta, sig if weighted else None, phi_m=est_m.value)
         except (ValueError, RuntimeError) as err:
             raise NoData(f"KD α fit failed: {err}") from None
-        where = f"{_fam(sign)}, Pe ≈ 1, φ_m = {est_m.value:.3g}"
-        return [
-            _value_test(
-                est.value, est.stderr, PAPER_ALPHA[sign], 0.3, where, _runs(*rows) + runs_m, "eta_r"
-            )
-        ]
+        e, c2 = birge(est.stderr, chi2, len(rows) - 1) if weighted else (est.stderr, math.nan)
+        where = f"{_fam(sign)}, Pe ≈ 1, φ_m = {est_m.value:.3g}, fit χ²/dof = {c2:.3g}"
+        runs = _runs(*rows) + runs_m
+        tol = _tol(PAPER_ALPHA[sign])
+        return [_value_test(est.value, e, PAPER_ALPHA[sign], tol, where, runs, "eta_r", c2)]
 
     return compute
 
@@ -638,12 +693,9 @@ def _visc_grows(d):
     for (b2, gd), g in s.groupby(["B2", "shear_rate"]):
         if g["phi"].nunique() < 2:
             continue
-        k, e = _slope(g["phi"], g["eta_r"], g["eta_r_err"])
-        out.append(
-            _ev(
-                k, k, e, f"B2={b2:g}, γ̇={gd:g}", _runs(*[r for _, r in g.iterrows()]), None, "eta_r"
-            )
-        )
+        k, e, c2 = _slope(g["phi"], g["eta_r"], g["eta_r_err"], True)
+        runs = _runs(*[r for _, r in g.iterrows()])
+        out.append(_ev(k, k, e, f"B2={b2:g}, γ̇={gd:g}", runs, None, "eta_r", c2))
     return _need(out)
 
 
@@ -1822,6 +1874,10 @@ def evaluate(data: ClaimData, costs: dict | None = None, claims=CLAIMS) -> pd.Da
         unsettled = sum(not e.settled for e in ev)
         if unsettled:
             note = f"{unsettled} of {len(ev)} points not at steady state"
+        no_err = sum(not (np.isfinite(e.err) and np.isfinite(e.margin)) for e in ev)
+        if no_err:
+            why = f"{no_err} of {len(ev)} points without an error (NaN or missing): no verdict on them"
+            note = (note + "; " if note else "") + why
         lost = data.failed.get(c.figure, 0)
         if lost:
             note = (note + "; " if note else "") + f"{lost} failed runs left out"
@@ -1845,6 +1901,7 @@ def evaluate(data: ClaimData, costs: dict | None = None, claims=CLAIMS) -> pd.Da
                 "points": len(ev),
                 "runs": len(runs),
                 "n_eff_min": data.neff(runs, w.quantity) if w else math.nan,
+                "fit_chi2_dof": w.chi2_dof if w else math.nan,
                 "paper": c.paper,
                 "effect_source": c.effect_source if ev else "",
                 "cost_cpu_hours": cost["cpu_hours"],

@@ -46,6 +46,8 @@ __all__ = [
     "add_rest_normalisation",
     "add_ensemble_transients",
     "average_seeds",
+    "cover_errors",
+    "error_calibration",
 ]
 
 #: Columns that identify a run in every table.
@@ -487,3 +489,89 @@ def average_seeds(wide: pd.DataFrame) -> pd.DataFrame:
                 row[q], row[f"{q}_err"] = float(v[ok].mean()), max(within, across)
         rows.append(row)
     return pd.DataFrame(rows).reset_index(drop=True)
+
+
+def cover_errors(df: pd.DataFrame, d0_table: pd.DataFrame | None = None) -> pd.DataFrame:
+    """A merged long scalar table with errors that cover (:func:`.estimate.cover`).
+
+    Every time average (:func:`.estimate.is_time_average`) of a run gets the
+    floor of its quantity (:func:`.estimate.memory_floor`) from the run's
+    orientation memory (:func:`.estimate.orientation_memory`; ``d0_table``
+    for the shakers' τ_p, else the packaged one): ``stderr`` and ``n_eff``
+    are replaced, the blocking ones kept as ``stderr_block`` and
+    ``n_eff_block``, and ``tau_floor`` says which floor was used.  Tables
+    that already have ``stderr_block`` are returned unchanged.
+    """
+    from .estimate import cover, is_time_average, memory_floor, orientation_memory
+
+    if not len(df) or "stderr_block" in df.columns or "window" not in df.columns:
+        return df
+    out = df.copy()
+    out["stderr_block"] = out["stderr"]
+    out["n_eff_block"] = out["n_eff"]
+    out["tau_floor"] = np.nan
+    memo = {}
+    se = out["stderr"].to_numpy(dtype=float).copy()
+    ne = out["n_eff"].to_numpy(dtype=float).copy()
+    floors = np.full(len(out), np.nan)
+    kinds = out["kind"] if "kind" in out.columns else pd.Series("", index=out.index)
+    for i, (q, kind, phi, b2, tr, gd, w) in enumerate(
+        zip(
+            out["quantity"],
+            kinds,
+            out["phi"].astype(float),
+            out["B2"].astype(float),
+            out["tau_r"].astype(float),
+            out["shear_rate"].astype(float),
+            out["window"].astype(float),
+        )
+    ):
+        if not is_time_average(q):
+            continue
+        key = (kind, phi, b2, tr)
+        if key not in memo:
+            memo[key] = orientation_memory(kind, phi, b2, tr, d0_table)[0]
+        floor = memory_floor(q, memo[key], gd)
+        floors[i] = floor
+        se[i], ne[i] = cover(float(se[i]), float(ne[i]), float(w), floor)
+    out["stderr"], out["n_eff"], out["tau_floor"] = se, ne, floors
+    return out
+
+
+def error_calibration(df: pd.DataFrame, quantities, min_seeds: int = 8) -> pd.DataFrame:
+    """χ²/dof of per-run values against per-run errors at points of many seeds.
+
+    ``df``: a merged long scalar table (:func:`cover_errors` applied, so that
+    it has ``stderr_block``).  For each point (run parameters but the seed)
+    with at least ``min_seeds`` complete runs and each quantity, the
+    weighted mean m of the seeds' values v_i and χ²/dof = Σ((v_i − m)/σ_i)²/(n − 1),
+    once with the blocking errors (``chi2_block``) and once with the errors
+    that cover (``chi2``): independent seeds whose errors are right give
+    χ²/dof ≈ 1 (within ±√(2/(n−1))).  Also the spread (standard deviation
+    over seeds) and the median of each error.
+    """
+    df = _with_status(df)
+    df = df[df["status"] == "complete"]
+    keys = [k for k in RUN_KEYS if k in df.columns and k != "seed"]
+    rows = []
+    for point, g in df.groupby(keys, dropna=False, sort=True):
+        if g["seed"].nunique() < min_seeds:
+            continue
+        point = dict(zip(keys, point if isinstance(point, tuple) else (point,)))
+        for q in quantities:
+            h = g[g["quantity"] == q]
+            v = h["value"].to_numpy(dtype=float)
+            row = {**point, "quantity": q, "seeds": len(h), "spread": np.nan}
+            for col, name in (("stderr_block", "chi2_block"), ("stderr", "chi2")):
+                e = h[col].to_numpy(dtype=float) if col in h else np.full(len(h), np.nan)
+                ok = np.isfinite(v) & np.isfinite(e) & (e > 0)
+                if ok.sum() < 2:
+                    row[name], row[f"{col}_median"] = np.nan, np.nan
+                    continue
+                w = 1.0 / e[ok] ** 2
+                m = float(np.sum(w * v[ok]) / np.sum(w))
+                row[name] = float(np.sum(w * (v[ok] - m) ** 2) / (ok.sum() - 1))
+                row[f"{col}_median"] = float(np.median(e[ok]))
+                row["spread"] = float(np.std(v[ok], ddof=1))
+            rows.append(row)
+    return pd.DataFrame(rows)

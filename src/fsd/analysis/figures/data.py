@@ -82,6 +82,7 @@ def merge_scalars(paths, out, log=None, d0=None, samples=()) -> pd.DataFrame:
     paths = list(paths)
     merged = T.merge_tables(paths)
     table = pd.read_csv(d0) if d0 is not None else None
+    merged = T.cover_errors(merged, table)  # errors floored by the orientation memory
     wide = T.add_rest_normalisation(T.wide_table(merged), table) if len(merged) else pd.DataFrame()
     samples = list(samples or ())
     if len(wide) and samples:
