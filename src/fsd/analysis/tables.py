@@ -504,7 +504,8 @@ def cover_errors(df: pd.DataFrame, d0_table: pd.DataFrame | None = None) -> pd.D
     """
     from .estimate import cover, is_time_average, memory_floor, orientation_memory
 
-    if not len(df) or "stderr_block" in df.columns or "window" not in df.columns:
+    need = {"quantity", "stderr", "n_eff", "window", "phi", "B2", "tau_r", "shear_rate"}
+    if not len(df) or "stderr_block" in df.columns or not need <= set(df.columns):
         return df
     out = df.copy()
     out["stderr_block"] = out["stderr"]
