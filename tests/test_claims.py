@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -282,3 +283,21 @@ def test_markdown_and_figure_from_the_claims_table(tmp_path):
     png = tmp_path / "fig_claims.png"
     fig_claims(df[df["figure"].isin(["fig_phi_edi0", "fig_eta_N"])], png=png)  # drawing is slow
     assert png.stat().st_size > 5000
+
+
+#: the paper's LaTeX source, beside the repository where it is checked out with it
+PAPER = Path(__file__).resolve().parents[1].parent / "shared" / "paper" / "paper.tex"
+
+
+def test_every_claim_quotes_the_paper_verbatim():
+    from fsd.analysis.quotes import QUOTES
+
+    assert {c.id for c in K.CLAIMS} == set(QUOTES)
+    if not PAPER.is_file():
+        pytest.skip("the paper's source is not beside the repository (../shared/paper/paper.tex)")
+    text = " ".join(PAPER.read_text().split())
+    missing = [k for k, q in QUOTES.items() if " ".join(q.split()) not in text]
+    assert not missing, missing
+    df = K.evaluate(K.ClaimData({}))
+    assert list(df["quote"]) == [QUOTES[c.id] for c in K.CLAIMS]
+    assert "> **Paper:**" in K.claims_markdown(df)

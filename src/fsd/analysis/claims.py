@@ -44,6 +44,7 @@ import numpy as np
 import pandas as pd
 
 from .estimate import Estimate
+from .quotes import QUOTES
 from .steady import ensemble_settled
 from .tables import RUN_KEYS, average_seeds
 from .theory import (
@@ -1891,6 +1892,7 @@ def evaluate(data: ClaimData, costs: dict | None = None, claims=CLAIMS) -> pd.Da
                 "figure": c.figure,
                 "label": c.label,
                 "statement": c.statement,
+                "quote": QUOTES.get(c.id, ""),
                 "test": c.test,
                 "verdict": v,
                 "z": z,
@@ -1968,6 +1970,13 @@ def claims_markdown(df: pd.DataFrame, title: str = "Claims of the paper and thei
             ]
             lines.append("| " + " | ".join(cell(c) for c in cells) + " |")
         lines.append("")
+        for _, r in g.iterrows():
+            if r.get("quote"):
+                lines.append(f"> **Paper:** ({r['id']}) {' '.join(str(r['quote']).split())}")
+                lines.append(">")
+        if lines[-1] == ">":
+            lines[-1] = ""
+
     return "\n".join(lines)
 
 
