@@ -91,6 +91,10 @@ PAPER_ETA_N = {"pullers": (1.396, 0.078), "pushers": (1.451, 0.062), "abps": (1.
 TOLERANCE = 0.1
 
 
+#: "Pe ≈ x" of the paper: the run closest to x within this many decades (a factor 2).
+PE_APPROX = math.log10(2.0)
+
+
 def _tol(target: float, unit: float = 1.0) -> float:
     """Tolerance of "≈ target" by :data:`TOLERANCE` (``unit`` where the target is 0)."""
     return TOLERANCE * (abs(target) if target else abs(unit))
@@ -347,7 +351,7 @@ def _fam(b2) -> str:
     return "pullers" if b2 > 0 else "pushers"
 
 
-def _near(g: pd.DataFrame, target: float, col: str = "_pe", decades: float = 0.5):
+def _near(g: pd.DataFrame, target: float, col: str = "_pe", decades: float = PE_APPROX):
     """The row of g closest to ``target`` in log, if within ``decades``; else None."""
     if not len(g):
         return None
@@ -565,7 +569,7 @@ def _thinning(s, q="eta_r"):
         (a, ea), (b, eb) = _v(lo, q), _v(hi, q)
         out[(phi, b2)] = (a - b, math.hypot(ea, eb), _runs(lo, hi))
     if not out:
-        raise NoData("no family with runs at both Pe ≈ 1 and Pe ≈ 10³ (half a decade)")
+        raise NoData("no family with runs at both Pe ≈ 1 and Pe ≈ 10³ (within a factor 2)")
     return out
 
 
@@ -786,7 +790,8 @@ def _takatori_thickening(d):
             continue
         lo, hi = g.iloc[0], g.iloc[-1]
         (v0, e0), (v1, e1) = _v(lo, "eta_r"), _v(hi, "eta_r")
-        th = takatori_brady((2 / 3) * 1.5**2 * np.array([lo["_pe"], hi["_pe"]]), phi, 1.5)
+        # the theory at the group's own ℓ_p (Pe′ = (2/3)ℓ_p²Pe), not 1.5 for every group
+        th = takatori_brady((2 / 3) * float(ell) ** 2 * np.array([lo["_pe"], hi["_pe"]]), phi, ell)
         dth = float(th[1] - th[0])
         where = f"ℓ_p={ell:.3g}, Pe {lo['_pe']:.3g}→{hi['_pe']:.3g}; theory +{dth:.3g}"
         out.append(
@@ -831,7 +836,9 @@ def _nsd_small(kind):
                 if np.isfinite(v):
                     where = f"{q.split('_')[0]}, φ={r['phi']:g}, B2={r['B2']:g}, ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}"
                     out.append(
-                        _value_test(v, e, 0.0, 0.05, where.replace(", ℓ_p=nan", ""), r["_runs"], q)
+                        _value_test(
+                            v, e, 0.0, _tol(0.0), where.replace(", ℓ_p=nan", ""), r["_runs"], q
+                        )
                     )
         return _need(out, "no point at Pe ≤ 10")
 
@@ -841,14 +848,14 @@ def _nsd_small(kind):
 def _nsd_negative(kind, q):
     def compute(d):
         s = _nsd_rows(d, kind)
-        s = s[s["_pe"] >= 100]
+        s = s[s["_pe"] > 10]  # the paper: "otherwise", i.e. beyond Pe ≲ 10
         out = []
         for _, r in s.iterrows():
             v, e = _v(r, q)
             if np.isfinite(v):
                 where = f"φ={r['phi']:g}, B2={r['B2']:g}, ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}"
                 out.append(_ev(v, -v, e, where.replace(", ℓ_p=nan", ""), r["_runs"], None, q))
-        return _need(out, "no point at Pe ≥ 100")
+        return _need(out, "no point at Pe > 10")
 
     return compute
 
@@ -986,6 +993,9 @@ def _sphere_mean(g, fn):
 
 
 def _map_ori(sign):
+    """Pullers along the flow: ⟨p_x²⟩ exceeds both ⟨p_y²⟩ and ⟨p_z²⟩ (an isotropic map, 1/3 each,
+    fails); pushers perpendicular to it: ⟨p_x²⟩ below both."""
+
     def compute(d):
         out = []
         for r, g, pe in _long_points(
@@ -996,13 +1006,17 @@ def _map_ori(sign):
         ):
             if not (10 < pe <= 100):
                 continue
-            m, e = _sphere_mean(g, lambda v: v[:, 0] ** 2)
+            (mx, ex), (my, ey), (mz, ez) = (
+                _sphere_mean(g, lambda v, k=k: v[:, k] ** 2) for k in range(3)
+            )
+            other, eo = (my, ey) if (my > mz) == (sign > 0) else (mz, ez)
+            where = f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={pe:.3g}; ⟨p_y²⟩={my:.3g}, ⟨p_z²⟩={mz:.3g}"
             out.append(
                 _ev(
-                    m,
-                    sign * (m - 1 / 3),
-                    e,
-                    f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={pe:.3g}",
+                    mx,
+                    sign * (mx - other),
+                    math.hypot(ex, eo),
+                    where,
                     (r["_run"],),
                     None,
                     "nematic",
@@ -1122,7 +1136,9 @@ def _adf(mode):
                     top[r["B2"]] = (r, g, pe)
             pts = [p for p in top.values() if p[2] >= 100]
         for r, g, pe in pts:
-            if mode == "pe10" and not (abs(math.log10(pe / 10.0)) <= 0.5 if pe > 0 else False):
+            if mode == "pe10" and not (
+                abs(math.log10(pe / 10.0)) <= PE_APPROX if pe > 0 else False
+            ):
                 continue
             if mode == "pe10":
                 (a, ea), (b, eb) = _quadrants(g, [(0, 45)]), _quadrants(g, [(0, 180)])
@@ -1135,7 +1151,7 @@ def _adf(mode):
                 out.append(_ev(a - b, a - b, math.hypot(ea, eb), where, (r["_run"],)))
         if not out:
             raise NoData(
-                {"rest": "no γ̇ = 0 run", "pe10": "no run at Pe ≈ 10 (half a decade)"}.get(
+                {"rest": "no γ̇ = 0 run", "pe10": "no run at Pe ≈ 10 (within a factor 2)"}.get(
                     mode, "no run at Pe ≥ 100"
                 )
             )
@@ -1155,10 +1171,10 @@ def _doublets(d, kind_sel):
 def _map_ori_r_shakers(d):
     out = []
     for r, pe, m, e in _doublets(d, lambda r: r["kind"] == "shaker" and r["shear_rate"] > 0):
-        if pe > 0 and abs(math.log10(pe / 10.0)) <= 0.5:
+        if pe > 0 and abs(math.log10(pe / 10.0)) <= PE_APPROX:
             out.append(_ev(m, m, e, f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={pe:.3g}", (r["_run"],)))
     if not out:
-        raise NoData("no shaker run at Pe ≈ 10 (half a decade)")
+        raise NoData("no shaker run at Pe ≈ 10 (within a factor 2)")
     return out
 
 
@@ -1166,7 +1182,7 @@ def _map_ori_r_abps(d):
     sh = [
         x
         for x in _doublets(d, lambda r: r["kind"] == "shaker" and r["shear_rate"] > 0)
-        if x[1] > 0 and abs(math.log10(x[1] / 10.0)) <= 0.5
+        if x[1] > 0 and abs(math.log10(x[1] / 10.0)) <= PE_APPROX
     ]
     ab = _doublets(d, lambda r: r["kind"] == "abp" and r["shear_rate"] > 0)
     if not sh or not ab:
@@ -1456,7 +1472,7 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "visc_phi10.takatori_thickening",
         "fig_visc_phi10",
-        "eq:Takatori at ℓ_p = 1.5 thickens at Pe ≲ 4 where the ABPs do not "
+        "eq:Takatori at each group's ℓ_p thickens at Pe ≲ 4 where the ABPs do not "
         "(theory's rise minus the measured rise > 0)",
         "inequality",
         _takatori_thickening,
@@ -1493,28 +1509,28 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "nsd.N1_negative_shakers",
         "fig_nsd",
-        "N1/Π0 < 0 at Pe ≫ 10 (Pe ≥ 100) for shakers",
+        "N1/Π0 < 0 at Pe > 10 (the paper's otherwise of Pe ≲ 10) for shakers",
         "sign",
         _nsd_negative("shaker", "N1_over_Pi0"),
     ),
     _c(
         "nsd.N2_negative_shakers",
         "fig_nsd",
-        "N2/Π0 < 0 at Pe ≫ 10 (Pe ≥ 100) for shakers",
+        "N2/Π0 < 0 at Pe > 10 (the paper's otherwise of Pe ≲ 10) for shakers",
         "sign",
         _nsd_negative("shaker", "N2_over_Pi0"),
     ),
     _c(
         "nsd.N1_negative_abps",
         "fig_nsd",
-        "N1/Π0 < 0 at Pe ≫ 10 (Pe ≥ 100) for ABPs",
+        "N1/Π0 < 0 at Pe > 10 (the paper's otherwise of Pe ≲ 10) for ABPs",
         "sign",
         _nsd_negative("abp", "N1_over_Pi0"),
     ),
     _c(
         "nsd.N2_negative_abps",
         "fig_nsd",
-        "N2/Π0 < 0 at Pe ≫ 10 (Pe ≥ 100) for ABPs",
+        "N2/Π0 < 0 at Pe > 10 (the paper's otherwise of Pe ≲ 10) for ABPs",
         "sign",
         _nsd_negative("abp", "N2_over_Pi0"),
     ),
@@ -1582,14 +1598,14 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "map_ori.pullers_flow",
         "fig_map_ori",
-        "At 10 ≲ Pe ≲ 100 pullers orient along the flow: ⟨p_x²⟩ from P(p) > 1/3",
+        "At 10 ≲ Pe ≲ 100 pullers orient along the flow: ⟨p_x²⟩ from P(p) exceeds ⟨p_y²⟩ and ⟨p_z²⟩",
         "sign",
         _map_ori(1),
     ),
     _c(
         "map_ori.pushers_perpendicular",
         "fig_map_ori",
-        "At 10 ≲ Pe ≲ 100 pushers orient perpendicular to the flow: ⟨p_x²⟩ from P(p) < 1/3",
+        "At 10 ≲ Pe ≲ 100 pushers orient perpendicular to the flow: ⟨p_x²⟩ from P(p) below ⟨p_y²⟩ and ⟨p_z²⟩",
         "sign",
         _map_ori(-1),
     ),
