@@ -813,8 +813,30 @@ def _swim_stress(d):
         th = float(takatori_brady(2 * r["shear_rate"] * r["tau_r"], phi, r["ell_p"]))
         tol = 0.1 * max(1.0, abs(th - float(krieger_dougherty(phi))))
         where = f"ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}; eq:Takatori {th:.3g}"
-        out.append(_value_test(est.value, est.stderr, th, tol, where, r["_runs"], "D_xy"))
+        ev = _value_test(est.value, est.stderr, th, tol, where, r["_runs"], "D_xy")
+        ev.settled = asymptotic_window(r.get("window", math.nan), r["tau_r"], r["shear_rate"])
+        if not ev.settled:
+            ev.where += "; window below 10 τ_r or 10/γ̇: not asymptotic"
+        out.append(ev)
     return _need(out)
+
+
+#: An eq:msd fit (D_xy, D_yy, D0) needs a window of this many orientation memories
+#: (τ_r; for shakers their τ_p) and shear times 1/γ̇; shorter gives "not at steady state".
+ASYMPTOTIC_WINDOWS = 10.0
+
+
+def asymptotic_window(window, tau_r, shear_rate) -> bool:
+    """Whether a steady window is long enough for the t → ∞ limits of eq:msd."""
+    w = float(window) if window is not None and pd.notna(window) else math.nan
+    if not np.isfinite(w):
+        return False
+    need = 0.0
+    if tau_r is not None and pd.notna(tau_r) and np.isfinite(float(tau_r)):
+        need = max(need, ASYMPTOTIC_WINDOWS * float(tau_r))
+    if shear_rate is not None and pd.notna(shear_rate) and float(shear_rate) > 0:
+        need = max(need, ASYMPTOTIC_WINDOWS / float(shear_rate))
+    return w >= need
 
 
 # -- fig:nsd ------------------------------------------------------------------
@@ -1314,6 +1336,7 @@ CLAIMS: tuple[Claim, ...] = (
         "Φ0/Φ_iso > 1 at every φ, for pullers and pushers",
         "sign",
         _phi_edi0_enhanced,
+        "cannot discriminate between interaction models: any dissipative interaction passes",
     ),
     _c(
         "phi_edi0.rises",
@@ -1328,6 +1351,7 @@ CLAIMS: tuple[Claim, ...] = (
         "The interparticle part of Φ0 is negative (−n⟨xF_ext : E_s⟩ < 0)",
         "sign",
         _phi_edi0_inter,
+        "cannot discriminate between interaction models: any repulsion passes",
     ),
     _c(
         "phi_edi0.hydro_pullers",
@@ -1366,8 +1390,8 @@ CLAIMS: tuple[Claim, ...] = (
         "fig_Pe_edi",
         "ε_r is independent of Pe for Pe ≳ 100 (log–log slope 0 ± 0.1)",
         "slope",
-        lambda d: _loglog_slopes(_pe_rows(d, "fig_Pe_edi"), "eps_r", 100, np.inf, 0.0, 0.1),
-        "slope 0, tolerance 0.1 (our choice)",
+        lambda d: _loglog_slopes(_pe_rows(d, "fig_Pe_edi"), "eps_r", 100, np.inf, 0.0, _tol(0.0)),
+        "slope 0 ± TOLERANCE; cannot discriminate: passive spheres pass it too",
         "tolerance",
     ),
     _c(
@@ -1691,7 +1715,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.396 ± 0.078 for pullers (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("pullers"),
-        "1.396; tolerance 0.078 = the paper's standard deviation of the time series",
+        "1.396; tolerance 0.078 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
         "tolerance",
     ),
     _c(
@@ -1700,7 +1724,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.451 ± 0.062 for pushers (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("pushers"),
-        "1.451; tolerance 0.062 = the paper's standard deviation of the time series",
+        "1.451; tolerance 0.062 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
         "tolerance",
     ),
     _c(
@@ -1709,7 +1733,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.336 ± 0.028 for ABPs, ℓ_p = 10 (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("abps"),
-        "1.336; tolerance 0.028 = the paper's standard deviation of the time series",
+        "1.336; tolerance 0.028 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
         "tolerance",
     ),
     _c(
@@ -1886,7 +1910,7 @@ def evaluate(data: ClaimData, costs: dict | None = None, claims=CLAIMS) -> pd.Da
         except NoData as err:
             ev, note = [], str(err)
         for e in ev:
-            e.settled = data.is_settled(e.runs)
+            e.settled = e.settled and data.is_settled(e.runs)
         v, z, w = verdict(ev)
         unsettled = sum(not e.settled for e in ev)
         if unsettled:
