@@ -25,6 +25,7 @@ rule all:
         "results/claims/claims.csv",
         "results/claims/claims.md",
         expand("results/figures/fig_claims.{ext}", ext=("pdf", "png")),
+        "results/claims/calibration.csv",
         expand("results/figures/{fig}.{ext}", fig=CFG.figures, ext=("pdf", "png")),
         "results/tables/failures.csv",
         expand("results/figures/fig_d0.{ext}", ext=("pdf", "png")) if D0_RUNS else [],

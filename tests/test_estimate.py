@@ -70,7 +70,11 @@ def test_memory_floor_by_rank_and_source():
     assert memory_floor("nematic", 90.0, 3.0) == 30.0  # out of plane: not turned by shear
     assert memory_floor("pxpy", 90.0, 0.01) == 30.0  # γ̇τ_2 = 0.3
     assert memory_floor("pxpy", 90.0, 0.1) == 0.0  # γ̇τ_2 = 3: blocking stands
-    assert memory_floor("eta_r", math.nan, 0.1) == 0.0  # no orientation: passive spheres
+    assert memory_floor("eta_r", 90.0, 0.01) == 30.0  # weak shear: the orientation memory
+    assert memory_floor("eta_r", 90.0, 1.0) == pytest.approx(3.0)  # strong: a few strains
+    assert memory_floor("eta_r", math.nan, 0.1) == pytest.approx(30.0)  # passive: strains only
+    assert memory_floor("nematic", math.nan, 0.1) == 0.0  # passive: no orientation
+    assert memory_floor("Phi_int", 90.0, 0.0) == 30.0  # at rest
     assert orientation_memory("abp", 0.1, 0.0, 45.0) == (45.0, "tau_r")
     assert math.isnan(orientation_memory("passive", 0.1, 0.0, math.nan)[0])
     table = pd.DataFrame({"phi": [0.4, 0.4], "B2": [0.2, -0.2], "tau_p": [100.0, 130.0]})

@@ -79,6 +79,7 @@ def test_dry_run_builds_expected_jobs(wf, name):
     for fig in figs:
         assert stats[fig] == 1, fig
     assert stats["claims"] == 1 and stats["fig_claims"] == 1  # the verdicts are in `all`
+    assert stats["error_calibration"] == 1
     # the D0 table: the rest runs of shakers of the scenes in d0_from (default d0, d0_scaling)
     d0_scenes = cfg.get("d0_from") or [k for k in ("d0", "d0_scaling") if k in cfg["scenes"]]
     n_d0 = sum(
@@ -94,6 +95,7 @@ def test_dry_run_builds_expected_jobs(wf, name):
     assert set(stats) - set(figs) <= {
         "claims",
         "fig_claims",
+        "error_calibration",
         "simulate",
         "run_config",
         "reduce_run",
@@ -514,7 +516,10 @@ def _assert_claims_outputs(wf):
     cats = json.loads(re.search(r"var categories = (\{.*?\});", html).group(1))
     # the report's menu lists categories sorted by name: the verdicts come first
     assert sorted(cats, key=str.casefold)[0] == "Claims"
-    assert cats["Claims"]["Other"] == ["results/figures/fig_claims.png"]
+    assert sorted(cats["Claims"]["Other"]) == [
+        "results/figures/fig_calibration.png",
+        "results/figures/fig_claims.png",
+    ]
     return cats
 
 

@@ -78,10 +78,17 @@ FIRST_RANK = frozenset({"polar"})
 #: 0.5–0.7) the pooled memory of ⟨p_x p_y⟩ is the unturned τ_2 (28 and 44
 #: against τ_p/3 = 32 and 45; a floor τ_2/(1 + (γ̇τ_2)²) left χ²/dof at
 #: 2.4–2.6), and on the default's seed pairs at γ̇ ≥ 0.1 (γ̇τ_2 ≥ 3) blocking
-#: alone covers them (χ²/dof 0.2–0.5; measured 2026-12-22).  Stresses are
-#: not in it: η_r's seed pairs at γ̇ = 0.3–3 disagree by χ²/dof 4–7 with
-#: blocking errors (the structure keeps its own memory).
+#: alone covers them (χ²/dof 0.2–0.5; measured 2026-12-22).
 IN_PLANE = frozenset({"pxpy", "eta_r_dilute"})
+#: The other orientation order parameters: τ_2 at every shear rate (the
+#: nematic order's seed pairs at γ̇ = 0.1–1 need a memory of 40–55, τ_p/3 = 46).
+ORIENTATION = frozenset({"nematic"}) | FIRST_RANK | IN_PLANE
+#: Strains over which a sheared structure renews: the memory of a stress or a
+#: dissipation is at most this over γ̇ (where that is below the orientation
+#: floor).  Set from the default's seed pairs of shakers at γ̇ = 0.1–3
+#: (η_r, N1, N2, Φ_int need γ̇τ ≈ 0.2–3.3 to cover, 2026-12-22); it applies to
+#: passive spheres too, which have no orientation floor.
+STRAIN_MEMORY = 3.0
 #: Scalars that are not time averages of a series (fits, parameters): left as they are.
 NOT_TIME_AVERAGES = ("D_", "C_", "msd_fit", "D0", "Pe")
 
@@ -94,23 +101,30 @@ def memory_floor(quantity: str, tau_p: float, shear_rate: float) -> float:
     """Floor on the integrated correlation time of ``quantity`` (time units).
 
     ``tau_p``: the orientation memory (C_p(τ_p) = 1/e; for ABPs τ_r, since
-    C_p = exp(−t/τ_r)).  Under rotational diffusion the second-rank order
-    (p p) forgets three times faster than p (C_l ∝ exp(−l(l+1) D_r t)), so
-    τ_2 = τ_p/3 for every quantity but ``polar`` (:data:`FIRST_RANK`,
-    τ_p).  The in-plane second-rank part (:data:`IN_PLANE`) has the floor
-    only while γ̇τ_2 ≤ 1; beyond, the vorticity turns it within its memory
-    and the blocking estimate stands (floor 0).  NaN or 0 ``tau_p``: no
-    floor (0).
+    C_p = exp(−t/τ_r)); NaN for passive spheres.  Under rotational diffusion
+    the second-rank order (p p) forgets three times faster than p
+    (C_l ∝ exp(−l(l+1) D_r t)), so τ_2 = τ_p/3.  Orientation order
+    (:data:`ORIENTATION`): τ_p for ``polar`` (:data:`FIRST_RANK`), τ_2 for
+    the rest, except the in-plane part (:data:`IN_PLANE`), floored only while
+    γ̇τ_2 ≤ 1.  Stresses and dissipations (every other quantity): the smaller
+    of τ_2 and :data:`STRAIN_MEMORY`/γ̇ (at rest τ_2; passive spheres
+    :data:`STRAIN_MEMORY`/γ̇).
     """
-    if not (tau_p > 0 and math.isfinite(tau_p)):
-        return 0.0
-    if quantity in FIRST_RANK:
-        return float(tau_p)
-    t2 = tau_p / 3.0
-    gd = float(shear_rate)
-    if quantity in IN_PLANE and math.isfinite(gd) and abs(gd) * t2 > 1.0:
-        return 0.0
-    return float(t2)
+    has_p = bool(tau_p > 0 and math.isfinite(tau_p))
+    gd = abs(float(shear_rate)) if math.isfinite(float(shear_rate)) else 0.0
+    t2 = tau_p / 3.0 if has_p else 0.0
+    if quantity in ORIENTATION:
+        if not has_p:
+            return 0.0
+        if quantity in FIRST_RANK:
+            return float(tau_p)
+        if quantity in IN_PLANE and gd * t2 > 1.0:
+            return 0.0
+        return float(t2)
+    strain = STRAIN_MEMORY / gd if gd > 0 else math.inf
+    if not has_p:
+        return float(strain) if math.isfinite(strain) else 0.0
+    return float(min(t2, strain))
 
 
 def cover(stderr: float, n_eff: float, window: float, tau_floor: float) -> tuple[float, float]:

@@ -539,21 +539,32 @@ def cover_errors(df: pd.DataFrame, d0_table: pd.DataFrame | None = None) -> pd.D
     return out
 
 
-def error_calibration(df: pd.DataFrame, quantities, min_seeds: int = 8) -> pd.DataFrame:
-    """χ²/dof of per-run values against per-run errors at points of many seeds.
+#: The quantities whose per-run errors the calibration checks (issue list of the decider).
+CALIBRATION_QUANTITIES = ("pxpy", "eta_r", "N1", "N2", "polar", "nematic", "Phi_int")
+
+
+def error_calibration(
+    df: pd.DataFrame, quantities=CALIBRATION_QUANTITIES, min_seeds: int = 8, pool=None
+) -> pd.DataFrame:
+    """χ²/dof of per-run values against per-run errors, over independent seeds.
 
     ``df``: a merged long scalar table (:func:`cover_errors` applied, so that
     it has ``stderr_block``).  For each point (run parameters but the seed)
-    with at least ``min_seeds`` complete runs and each quantity, the
-    weighted mean m of the seeds' values v_i and χ²/dof = Σ((v_i − m)/σ_i)²/(n − 1),
-    once with the blocking errors (``chi2_block``) and once with the errors
-    that cover (``chi2``): independent seeds whose errors are right give
-    χ²/dof ≈ 1 (within ±√(2/(n−1))).  Also the spread (standard deviation
-    over seeds) and the median of each error.
+    with at least ``min_seeds`` complete runs and each quantity: the
+    weighted mean m of the seeds' values v_i and χ² = Σ((v_i − m)/σ_i)² over
+    n − 1 degrees of freedom, once with the blocking errors (``chi2_block``)
+    and once with the errors that cover (``chi2``): errors that are right give
+    χ²/dof ≈ 1 (within about ±√(2/dof)).  ``pool``: columns (e.g.
+    ``("kind", "shear_rate")``) over which the points' χ² and degrees of
+    freedom are summed (for points of two or three seeds).  Also ``dof``,
+    ``spread`` (standard deviation over seeds; the median over pooled
+    points) and the median of each error.
     """
     df = _with_status(df)
     df = df[df["status"] == "complete"]
     keys = [k for k in RUN_KEYS if k in df.columns and k != "seed"]
+    if "kind" in df.columns:
+        keys.append("kind")
     rows = []
     for point, g in df.groupby(keys, dropna=False, sort=True):
         if g["seed"].nunique() < min_seeds:
@@ -562,17 +573,41 @@ def error_calibration(df: pd.DataFrame, quantities, min_seeds: int = 8) -> pd.Da
         for q in quantities:
             h = g[g["quantity"] == q]
             v = h["value"].to_numpy(dtype=float)
-            row = {**point, "quantity": q, "seeds": len(h), "spread": np.nan}
+            row = {**point, "quantity": q, "seeds": len(h), "dof": 0, "spread": np.nan}
             for col, name in (("stderr_block", "chi2_block"), ("stderr", "chi2")):
                 e = h[col].to_numpy(dtype=float) if col in h else np.full(len(h), np.nan)
                 ok = np.isfinite(v) & np.isfinite(e) & (e > 0)
+                row[name], row[f"{col}_median"] = np.nan, np.nan
                 if ok.sum() < 2:
-                    row[name], row[f"{col}_median"] = np.nan, np.nan
                     continue
                 w = 1.0 / e[ok] ** 2
                 m = float(np.sum(w * v[ok]) / np.sum(w))
-                row[name] = float(np.sum(w * (v[ok] - m) ** 2) / (ok.sum() - 1))
+                row[name] = float(np.sum(w * (v[ok] - m) ** 2))
+                row["dof"] = int(ok.sum() - 1)
                 row[f"{col}_median"] = float(np.median(e[ok]))
                 row["spread"] = float(np.std(v[ok], ddof=1))
             rows.append(row)
-    return pd.DataFrame(rows)
+    out = pd.DataFrame(rows)
+    if not len(out):
+        return out
+    if pool:
+        pool = [c for c in pool if c in out.columns]
+        agg = (
+            out.groupby([*pool, "quantity"], dropna=False, sort=True)
+            .agg(
+                points=("seeds", "size"),
+                seeds=("seeds", "sum"),
+                dof=("dof", "sum"),
+                chi2_block=("chi2_block", "sum"),
+                chi2=("chi2", "sum"),
+                spread=("spread", "median"),
+                stderr_block_median=("stderr_block_median", "median"),
+                stderr_median=("stderr_median", "median"),
+            )
+            .reset_index()
+        )
+        out = agg
+    ok = out["dof"] > 0
+    for name in ("chi2_block", "chi2"):
+        out[name] = np.where(ok, out[name] / out["dof"].where(ok, 1), np.nan)
+    return out

@@ -23,6 +23,7 @@ FIGURE_FUNCTIONS = (
     "fig_eta_N",
     "fig_passive_scan",  # not a paper figure: the passive phi_m against shear rate
     "fig_claims",  # not a paper figure: the verdicts of fsd.analysis.claims
+    "fig_calibration",  # not a paper figure: do the per-run errors cover (claims' errors)
     "fig_d0",  # not a paper figure: D0 of the long rest runs (fsd.analysis.d0)
 )
 
