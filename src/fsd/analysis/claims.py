@@ -574,11 +574,23 @@ def _thinning(s, q="eta_r"):
 
 
 def _visc_thinning(d, q="eta_r", fig="fig_visc"):
-    t = _thinning(_pe_rows(d, fig), q)
-    return [
-        _ev(v, v, e, f"φ={phi:g}, B2={b2:g}", runs, _kd_thinning(phi, np.sign(b2)), q)
-        for (phi, b2), (v, e, runs) in t.items()
-    ]
+    """Per family: η(Pe ≈ 1) − η(Pe ≈ 10³) > 0, and the weighted slope of η against log10 Pe
+    over every point between them < 0 (two end points alone pass a family that rises between
+    them; with three or more points the trend must fall as well)."""
+    s = _pe_rows(d, fig)
+    t = _thinning(s, q)
+    out = []
+    for (phi, b2), (v, e, runs) in t.items():
+        eff = _kd_thinning(phi, np.sign(b2))
+        out.append(_ev(v, v, e, f"φ={phi:g}, B2={b2:g}: ends", runs, eff, q))
+        g = s[(s["phi"] == phi) & (s["B2"] == b2)]
+        g = g[(g["_pe"] >= 1.0 / 2.0) & (g["_pe"] <= 2.0e3) & np.isfinite(g[q])]
+        if len(g) < 3:
+            continue
+        k, ek, c2 = _slope(np.log10(g["_pe"]), g[q], g[f"{q}_err"], True)
+        where = f"φ={phi:g}, B2={b2:g}: slope in log10 Pe over {len(g)} points"
+        out.append(_ev(k, -k, ek, where, _runs(*[r for _, r in g.iterrows()]), eff / 3.0, q, c2))
+    return out
 
 
 def _visc_pushers_stronger(d):
@@ -1417,7 +1429,8 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "visc.thinning",
         "fig_visc",
-        "Shear thinning: η_r(Pe ≈ 1) > η_r(Pe ≈ 10³) for each φ and sign of B2",
+        "Shear thinning: η_r(Pe ≈ 1) > η_r(Pe ≈ 10³) for each φ and sign of B2, and η_r falls "
+        "with log Pe over the points between",
         "inequality",
         _visc_thinning,
         "",
