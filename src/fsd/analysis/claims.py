@@ -86,18 +86,21 @@ PAPER_ETA_N = {"pullers": (1.396, 0.078), "pushers": (1.451, 0.062), "abps": (1.
 
 
 #: The one tolerance rule for the paper's "≈" and "small" (workflow/README.md):
-#: ≈ x holds within TOLERANCE·|x|; ≈ 0 within TOLERANCE times the claim's unit
-#: (the scale of the quantity it is normalised by, given with the claim).
+#: "≈ x" holds within TOLERANCE·max(|x|, u), u the natural unit of the quantity
+#: (1 for a ratio to a reference state such as Φ/Φ0 or N1/Π0, for η_r, g and a
+#: log–log slope; 1/2, the largest |p_x p_y|, for ⟨p_x p_y⟩).
 TOLERANCE = 0.1
+#: The natural unit of ⟨p_x p_y⟩ in that rule: its largest magnitude.
+PXPY_UNIT = 0.5
 
 
 #: "Pe ≈ x" of the paper: the run closest to x within this many decades (a factor 2).
 PE_APPROX = math.log10(2.0)
 
 
-def _tol(target: float, unit: float = 1.0) -> float:
-    """Tolerance of "≈ target" by :data:`TOLERANCE` (``unit`` where the target is 0)."""
-    return TOLERANCE * (abs(target) if target else abs(unit))
+def _tol(target: float, unit: float = 0.0) -> float:
+    """Tolerance of "≈ target" by :data:`TOLERANCE`: TOLERANCE·max(|target|, unit)."""
+    return TOLERANCE * max(abs(target), abs(unit))
 
 
 class NoData(Exception):
@@ -538,7 +541,7 @@ def _Pe_edi_rest(d):
     q = "Phi_over_Phi0"
 
     def test(v, e, r):
-        return _value_test(v, e, 1.0, 0.1, _at(r), r["_runs"], q)
+        return _value_test(v, e, 1.0, _tol(1.0), _at(r), r["_runs"], q)
 
     return _each_row(s[s["_pe"] < 1], q, test, "no point at Pe < 1")
 
@@ -547,7 +550,7 @@ def _Pe_edi_int(d):
     q = "Phi_int_over_Phi0"
 
     def test(v, e, r):
-        return _value_test(v, e, 1.0, 0.2, _at(r), r["_runs"], q)
+        return _value_test(v, e, 1.0, _tol(1.0), _at(r), r["_runs"], q)
 
     return _each_row(_pe_rows(d, "fig_Pe_edi"), q, test)
 
@@ -747,7 +750,13 @@ def _abp_collapse(d):
     res = y - np.polyval(coef, x)
     return [
         _value_test(
-            r, er, 0.0, 0.05, f"ℓ_p={row['ell_p']:.3g}, Pe={row['_pe']:.3g}", row["_runs"], "eta_r"
+            r,
+            er,
+            0.0,
+            _tol(0.0, 1.0),
+            f"ℓ_p={row['ell_p']:.3g}, Pe={row['_pe']:.3g}",
+            row["_runs"],
+            "eta_r",
         )
         for r, er, (_, row) in zip(res, e, a.iterrows())
     ]
@@ -823,7 +832,7 @@ def _swim_stress(d):
         phi = float(r["phi"])
         est = swim_stress_viscosity(phi, Estimate(r["D_xy"], r["D_xy_err"]), r["shear_rate"])
         th = float(takatori_brady(2 * r["shear_rate"] * r["tau_r"], phi, r["ell_p"]))
-        tol = 0.1 * max(1.0, abs(th - float(krieger_dougherty(phi))))
+        tol = _tol(th)
         where = f"ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}; eq:Takatori {th:.3g}"
         ev = _value_test(est.value, est.stderr, th, tol, where, r["_runs"], "D_xy")
         ev.settled = asymptotic_window(r.get("window", math.nan), r["tau_r"], r["shear_rate"])
@@ -871,7 +880,7 @@ def _nsd_small(kind):
                     where = f"{q.split('_')[0]}, φ={r['phi']:g}, B2={r['B2']:g}, ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}"
                     out.append(
                         _value_test(
-                            v, e, 0.0, _tol(0.0), where.replace(", ℓ_p=nan", ""), r["_runs"], q
+                            v, e, 0.0, _tol(0.0, 1.0), where.replace(", ℓ_p=nan", ""), r["_runs"], q
                         )
                     )
         return _need(out, "no point at Pe ≤ 10")
@@ -905,7 +914,7 @@ def _nsd_abp_n2(d):
         raise NoData("no ABP run at Pe ≈ 1")
     v, e = _v(r, "N2_over_Pi0")
     where = f"ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}"
-    return [_value_test(v, e, 0.02, 0.05, where, r["_runs"], "N2_over_Pi0")]
+    return [_value_test(v, e, 0.02, _tol(0.02, 1.0), where, r["_runs"], "N2_over_Pi0")]
 
 
 # -- fig:pxpy ------------------------------------------------------------------
@@ -935,7 +944,7 @@ def _pxpy_zero(d):
     s = s[(s["_pe"] > 10) & (s["_pe"] <= 100)]
 
     def test(v, e, r):
-        return _value_test(v, e, 0.0, 0.01, _at(r), r["_runs"], "pxpy")
+        return _value_test(v, e, 0.0, _tol(0.0, PXPY_UNIT), _at(r), r["_runs"], "pxpy")
 
     return _each_row(s, "pxpy", test, "no point at 10 < Pe ≤ 100")
 
@@ -1180,7 +1189,9 @@ def _adf(mode):
                 (a, ea), (b, eb) = _quadrants(g, [(90, 180)]), _quadrants(g, [(0, 90)])
             where = f"φ={r['phi']:g}, B2={r['B2']:g}, γ̇={r['shear_rate']:g}, Pe={pe:.3g}"
             if mode == "rest":
-                out.append(_value_test(a - b, math.hypot(ea, eb), 0.0, 0.1, where, (r["_run"],)))
+                out.append(
+                    _value_test(a - b, math.hypot(ea, eb), 0.0, _tol(0.0, 1.0), where, (r["_run"],))
+                )
             else:
                 out.append(_ev(a - b, a - b, math.hypot(ea, eb), where, (r["_run"],)))
         if not out:
@@ -1385,16 +1396,18 @@ CLAIMS: tuple[Claim, ...] = (
         "Φ ≈ Φ0 at Pe < 1 (|Φ/Φ0 − 1| ≤ 0.1)",
         "value",
         _Pe_edi_rest,
-        "Φ/Φ0 ≈ 1, tolerance 0.1 (our choice)",
+        "Φ/Φ0 ≈ 1 ± 0.1 (tolerance rule, unit 1)",
         "tolerance",
     ),
     _c(
         "Pe_edi.Pe2",
         "fig_Pe_edi",
-        "Φ/Φ0 ∝ Pe² at Pe ≫ 1 (log–log slope 2 ± 0.3 over Pe ≥ 30)",
+        "Φ/Φ0 ∝ Pe² at Pe ≫ 1 (log–log slope 2 ± 0.2 over Pe ≥ 30)",
         "slope",
-        lambda d: _loglog_slopes(_pe_rows(d, "fig_Pe_edi"), "Phi_over_Phi0", 30, np.inf, 2.0, 0.3),
-        "slope 2, tolerance 0.3 (our choice)",
+        lambda d: _loglog_slopes(
+            _pe_rows(d, "fig_Pe_edi"), "Phi_over_Phi0", 30, np.inf, 2.0, _tol(2.0)
+        ),
+        "slope 2 ± 0.2 (tolerance rule)",
         "tolerance",
     ),
     _c(
@@ -1402,28 +1415,30 @@ CLAIMS: tuple[Claim, ...] = (
         "fig_Pe_edi",
         "ε_r is independent of Pe for Pe ≳ 100 (log–log slope 0 ± 0.1)",
         "slope",
-        lambda d: _loglog_slopes(_pe_rows(d, "fig_Pe_edi"), "eps_r", 100, np.inf, 0.0, _tol(0.0)),
-        "slope 0 ± TOLERANCE; cannot discriminate: passive spheres pass it too",
+        lambda d: _loglog_slopes(
+            _pe_rows(d, "fig_Pe_edi"), "eps_r", 100, np.inf, 0.0, _tol(0.0, 1.0)
+        ),
+        "slope 0 ± 0.1 (tolerance rule, unit 1); cannot discriminate: passive spheres pass it too",
         "tolerance",
     ),
     _c(
         "Pe_edi.int_one",
         "fig_Pe_edi",
-        "Φ_int/Φ0 ≈ 1 at every Pe (|Φ_int/Φ0 − 1| ≤ 0.2)",
+        "Φ_int/Φ0 ≈ 1 at every Pe (|Φ_int/Φ0 − 1| ≤ 0.1)",
         "value",
         _Pe_edi_int,
-        "Φ_int/Φ0 ≈ 1, tolerance 0.2 (our choice)",
+        "Φ_int/Φ0 ≈ 1 ± 0.1 (tolerance rule, unit 1)",
         "tolerance",
     ),
     _c(
         "Pe_edi.ext_Pe2",
         "fig_Pe_edi",
-        "Φ_ext/Φ0 ∝ Pe² over the whole Pe range (log–log slope 2 ± 0.3)",
+        "Φ_ext/Φ0 ∝ Pe² over the whole Pe range (log–log slope 2 ± 0.2)",
         "slope",
         lambda d: _loglog_slopes(
-            _pe_rows(d, "fig_Pe_edi"), "Phi_ext_over_Phi0", 0, np.inf, 2.0, 0.3
+            _pe_rows(d, "fig_Pe_edi"), "Phi_ext_over_Phi0", 0, np.inf, 2.0, _tol(2.0)
         ),
-        "slope 2, tolerance 0.3 (our choice)",
+        "slope 2 ± 0.2 (tolerance rule)",
         "tolerance",
     ),
     _c(
@@ -1460,7 +1475,7 @@ CLAIMS: tuple[Claim, ...] = (
         "Passive Krieger–Dougherty fit at α = 2.5: φ_m ≈ 0.66",
         "value",
         _visc_phi_m,
-        "φ_m = 0.66, tolerance 0.03 (our choice)",
+        "φ_m = 0.66 ± 0.066 (tolerance rule); the paper gives no shear rate for its passive runs: every rate of the scene enters one fit",
         "tolerance",
     ),
     _c(
@@ -1469,7 +1484,7 @@ CLAIMS: tuple[Claim, ...] = (
         "KD α ≈ 3.3 for pullers at Pe ≈ 1, with the passive φ_m",
         "value",
         _visc_alpha(1),
-        "α = 3.3, tolerance 0.3 (our choice)",
+        "α = 3.3 ± 0.33 (tolerance rule)",
         "tolerance",
     ),
     _c(
@@ -1478,7 +1493,7 @@ CLAIMS: tuple[Claim, ...] = (
         "KD α ≈ 3.7 for pushers at Pe ≈ 1, with the passive φ_m",
         "value",
         _visc_alpha(-1),
-        "α = 3.7, tolerance 0.3 (our choice)",
+        "α = 3.7 ± 0.37 (tolerance rule)",
         "tolerance",
     ),
     _c(
@@ -1491,10 +1506,10 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "visc_phi10.abp_collapse",
         "fig_visc_phi10",
-        "ABP η_r collapses over ℓ_p: residuals about one curve in log Pe within ±0.05 (Pe ≥ 0.1)",
+        "ABP η_r collapses over ℓ_p: residuals about one curve in log Pe within ±0.1 (Pe ≥ 0.1)",
         "value",
         _abp_collapse,
-        "collapse, tolerance 0.05 in η_r (our choice)",
+        "collapse: residuals 0 ± 0.1 in η_r (tolerance rule, unit 1)",
         "tolerance",
     ),
     _c(
@@ -1522,25 +1537,25 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r from the swim stress with the fitted D_xy agrees with eq:Takatori (within 10 %)",
         "value",
         _swim_stress,
-        "tolerance 0.1·max(1, |eq:Takatori − η_r,∞|) (our choice)",
+        "eq:Takatori ± 10 % (tolerance rule); the eq:msd fit needs a window of 10 τ_r and 10/γ̇",
         "tolerance",
     ),
     _c(
         "nsd.small_Pe_shakers",
         "fig_nsd",
-        "N1/Π0 ≈ 0 and N2/Π0 ≈ 0 at Pe ≲ 10 for shakers (±0.05)",
+        "N1/Π0 ≈ 0 and N2/Π0 ≈ 0 at Pe ≲ 10 for shakers (±0.1)",
         "value",
         _nsd_small("shaker"),
-        "0, tolerance 0.05 (our choice)",
+        "0 ± 0.1 (tolerance rule, unit 1: Π0)",
         "tolerance",
     ),
     _c(
         "nsd.small_Pe_abps",
         "fig_nsd",
-        "N1/Π0 ≈ 0 and N2/Π0 ≈ 0 at Pe ≲ 10 for ABPs (±0.05)",
+        "N1/Π0 ≈ 0 and N2/Π0 ≈ 0 at Pe ≲ 10 for ABPs (±0.1)",
         "value",
         _nsd_small("abp"),
-        "0, tolerance 0.05 (our choice)",
+        "0 ± 0.1 (tolerance rule, unit 1: Π0)",
         "tolerance",
     ),
     _c(
@@ -1577,7 +1592,7 @@ CLAIMS: tuple[Claim, ...] = (
         "ABPs, ℓ_p = 10, Pe ≈ 1: N2/Π0 ≈ 0.02, not the swim-stress theory's 0.96",
         "value",
         _nsd_abp_n2,
-        "N2/Π0 = 0.02, tolerance 0.05 (our choice)",
+        "N2/Π0 = 0.02 ± 0.1 (tolerance rule, unit 1: Π0)",
         "tolerance",
     ),
     _c(
@@ -1601,10 +1616,10 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "pxpy.zero_mid_Pe",
         "fig_pxpy",
-        "⟨p_x p_y⟩ ≈ 0 at 10 ≲ Pe ≲ 100 (±0.01)",
+        "⟨p_x p_y⟩ ≈ 0 at 10 ≲ Pe ≲ 100 (±0.05)",
         "value",
         _pxpy_zero,
-        "0, tolerance 0.01 (our choice)",
+        "0 ± 0.05 (tolerance rule, unit 1/2: the largest |p_x p_y|)",
         "tolerance",
     ),
     _c(
@@ -1690,7 +1705,7 @@ CLAIMS: tuple[Claim, ...] = (
         "At Pe = 0 the contact shell is isotropic: g(compression) − g(extension) ≈ 0 (±0.1)",
         "value",
         _adf("rest"),
-        "0, tolerance 0.1 (our choice)",
+        "0 ± 0.1 (tolerance rule, unit 1: g)",
         "tolerance",
     ),
     _c(
@@ -1761,10 +1776,10 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "visc.phi_m_scan",
         "fig_passive_scan",
-        "The passive φ_m ≈ 0.66 (α = 2.5) holds at some shear rate of a scan over γ̇",
+        "The passive φ_m ≈ 0.66 (α = 2.5) holds at every shear rate of a scan over γ̇",
         "value",
         _passive_scan_phi_m,
-        "φ_m = 0.66 at γ̇ = 1 in the paper; tolerance 0.03 (our choice), best rate",
+        "φ_m = 0.66 ± 0.066 (tolerance rule) at every rate of the scan: the paper gives no shear rate",
         "tolerance",
     ),
 )
