@@ -62,7 +62,7 @@ def ratio(num: Estimate, den: Estimate) -> Estimate:
 # correlations its window can show.  A window of a few orientation memories
 # cannot show them: on the decider's 28 seeds per sign (φ = 0.4, γ̇ = 0.015,
 # windows of ~310) the per-run errors were 2–6 times below the spread of the
-# runs (χ²/dof 5–21, bench/README.md), because blocking saw τ ≈ 8–12 while
+# runs (χ²/dof 3.6–21, workflow/README.md), because blocking saw τ ≈ 8–12 while
 # the seeds' pooled autocorrelation gives τ_int ≈ 20–45.  The memory of every
 # quantity of an active suspension is bounded below by that of the
 # orientations that drive it, which is measured apart from the run (the
