@@ -2000,8 +2000,12 @@ def claims_markdown(df: pd.DataFrame, title: str = "Claims of the paper and thei
         " · ".join(f"{v}: {int(counts.get(v, 0))}" for v in VERDICTS),
         "",
         "z = margin/error of the weakest point (> 0 on the claim's side); reproduced at z ≥ 2, "
-        "contradicted at z ≤ −2. Errors: block-average standard errors, across seeds the larger "
-        "of the within-run and the across-seed error. Cost: CPU-hours to bring each undecided "
+        "contradicted at z ≤ −2; a point without an error gets no verdict. Errors: per-run "
+        "errors whose correlation time is floored by the orientation memory "
+        "(fsd.analysis.estimate.cover; results/claims/calibration.csv checks them over seeds), "
+        "across seeds the larger of the within-run and the across-seed error; fits carry their "
+        "χ²/dof and a Birge-inflated error. '≈' by one rule: within 10 % of max(|x|, the "
+        "quantity's unit). Cost: CPU-hours to bring each undecided "
         "point to 2σ if the effect has the paper's size, assuming error ∝ (N·T)^(-1/2) beyond the "
         "correlation time (runs lengthened; benchmark CPU time ∝ t_end).",
         "",
