@@ -1037,7 +1037,8 @@ def _sphere_mean(g, fn):
 
 def _map_ori(sign):
     """Pullers along the flow: ⟨p_x²⟩ exceeds both ⟨p_y²⟩ and ⟨p_z²⟩ (an isotropic map, 1/3 each,
-    fails); pushers perpendicular to it: ⟨p_x²⟩ below both."""
+    fails); pushers perpendicular to it: ⟨p_x²⟩ below the isotropic 1/3 (a director in the
+    y–z plane may prefer y or z: both are perpendicular to the flow)."""
 
     def compute(d):
         out = []
@@ -1052,7 +1053,10 @@ def _map_ori(sign):
             (mx, ex), (my, ey), (mz, ez) = (
                 _sphere_mean(g, lambda v, k=k: v[:, k] ** 2) for k in range(3)
             )
-            other, eo = (my, ey) if (my > mz) == (sign > 0) else (mz, ez)
+            if sign > 0:  # along the flow: x the preferred axis
+                other, eo = (my, ey) if my > mz else (mz, ez)
+            else:  # perpendicular to it: the flow component below isotropy
+                other, eo = 1.0 / 3.0, 0.0
             where = f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={pe:.3g}; ⟨p_y²⟩={my:.3g}, ⟨p_z²⟩={mz:.3g}"
             out.append(
                 _ev(
@@ -1657,7 +1661,7 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "map_ori.pushers_perpendicular",
         "fig_map_ori",
-        "At 10 ≲ Pe ≲ 100 pushers orient perpendicular to the flow: ⟨p_x²⟩ from P(p) below ⟨p_y²⟩ and ⟨p_z²⟩",
+        "At 10 ≲ Pe ≲ 100 pushers orient perpendicular to the flow: ⟨p_x²⟩ from P(p) < 1/3",
         "sign",
         _map_ori(-1),
     ),
