@@ -97,3 +97,21 @@ def test_errors_cover_on_the_archived_decider_seeds():
     assert len(cal) == 2 * len(QUANTITIES) and (cal["seeds"] >= 20).all()
     assert (cal["chi2"] <= 2.0).all(), cal[["B2", "quantity", "chi2"]]
     assert (cal["chi2_block"] > 3.0).all()  # the problem the floor removes is in the data
+
+
+def test_calibration_figure_of_no_many_seed_point(tmp_path):
+    """One seed per point (the CI workflow): an empty calibration, still a table and a figure."""
+    from fsd.analysis.figures.calibration import calibration_table, fig_calibration
+
+    rows = []
+    for phi in (0.1, 0.2):
+        for q in QUANTITIES:
+            rows.append(
+                dict(N=16, phi=phi, B1=0.0, B2=0.2, shear_rate=1.0, tau_r=math.nan, seed=1)
+                | dict(model="fsd", kind="shaker", quantity=q, value=1.0, stderr=0.1)
+                | dict(n_eff=10.0, t0=0.0, window=10.0, tau_int=0.5, settled=True)
+            )
+    table = calibration_table(pd.DataFrame(rows))
+    assert not len(table)
+    fig_calibration(table, png=tmp_path / "cal.png")
+    assert (tmp_path / "cal.png").stat().st_size > 1000
