@@ -43,6 +43,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .estimate import Estimate
+from .quotes import QUOTES
 from .steady import ensemble_settled
 from .tables import RUN_KEYS, average_seeds
 from .theory import (
@@ -81,6 +83,24 @@ Z_DECIDE = 2.0
 PAPER_ALPHA = {1: 3.3, -1: 3.7}
 #: fig:eta-N (appendix): η_r ± standard deviation of the time series at N = 8192.
 PAPER_ETA_N = {"pullers": (1.396, 0.078), "pushers": (1.451, 0.062), "abps": (1.336, 0.028)}
+
+
+#: The one tolerance rule for the paper's "≈" and "small" (workflow/README.md):
+#: "≈ x" holds within TOLERANCE·max(|x|, u), u the natural unit of the quantity
+#: (1 for a ratio to a reference state such as Φ/Φ0 or N1/Π0, for η_r, g and a
+#: log–log slope; 1/2, the largest |p_x p_y|, for ⟨p_x p_y⟩).
+TOLERANCE = 0.1
+#: The natural unit of ⟨p_x p_y⟩ in that rule: its largest magnitude.
+PXPY_UNIT = 0.5
+
+
+#: "Pe ≈ x" of the paper: the run closest to x within this many decades (a factor 2).
+PE_APPROX = math.log10(2.0)
+
+
+def _tol(target: float, unit: float = 0.0) -> float:
+    """Tolerance of "≈ target" by :data:`TOLERANCE`: TOLERANCE·max(|target|, unit)."""
+    return TOLERANCE * max(abs(target), abs(unit))
 
 
 class NoData(Exception):
@@ -133,6 +153,9 @@ class Evidence:
     effect: float | None = None
     quantity: str | None = None
     settled: bool = True
+    #: χ²/dof of the fit behind the number (NaN: no fit); its error is already
+    #: inflated by the Birge ratio √(χ²/dof) where that exceeds 1 (:func:`birge`)
+    chi2_dof: float = math.nan
 
     @property
     def z(self) -> float:
@@ -184,7 +207,9 @@ class ClaimData:
         self.tables = {}
         bad = set()
         if runs is not None and len(runs):
-            runs = _with_point_names(runs)
+            from .tables import cover_errors
+
+            runs = _with_point_names(cover_errors(runs))
             if "status" in runs.columns:
                 bad = set(runs.loc[_failed(runs["status"]), "_run"])
                 runs = runs[~runs["_run"].isin(bad)]
@@ -314,7 +339,7 @@ def _with_pe(df: pd.DataFrame) -> pd.DataFrame:
 
 def _v(row, q):
     v = float(row[q]) if q in row and pd.notna(row[q]) else math.nan
-    e = float(row[f"{q}_err"]) if f"{q}_err" in row and pd.notna(row[f"{q}_err"]) else 0.0
+    e = float(row[f"{q}_err"]) if f"{q}_err" in row and pd.notna(row[f"{q}_err"]) else math.nan
     return v, e
 
 
@@ -329,7 +354,7 @@ def _fam(b2) -> str:
     return "pullers" if b2 > 0 else "pushers"
 
 
-def _near(g: pd.DataFrame, target: float, col: str = "_pe", decades: float = 0.5):
+def _near(g: pd.DataFrame, target: float, col: str = "_pe", decades: float = PE_APPROX):
     """The row of g closest to ``target`` in log, if within ``decades``; else None."""
     if not len(g):
         return None
@@ -339,31 +364,62 @@ def _near(g: pd.DataFrame, target: float, col: str = "_pe", decades: float = 0.5
     return g.iloc[i] if d[i] <= decades else None
 
 
-def _slope(x, y, sy):
-    """Weighted least-squares slope and its error (errors of y as absolute weights)."""
+def birge(err: float, chi2: float, dof: int) -> tuple[float, float]:
+    """(error, χ²/dof) of a weighted fit: the error times the Birge ratio √(χ²/dof)
+    where that exceeds 1 (the points scatter more than their errors say), else as is."""
+    if dof < 1 or not np.isfinite(chi2):
+        return err, math.nan
+    r = chi2 / dof
+    return err * math.sqrt(max(1.0, r)), r
+
+
+def _slope(x, y, sy, with_chi2=False):
+    """Weighted least-squares slope and its error (errors of y as absolute weights).
+
+    The error is inflated by the Birge ratio (:func:`birge`) when the points
+    scatter more than their errors; with a missing error among the points it
+    is NaN (no verdict on a missing error), and so is it for an unweighted
+    fit through two points (no scatter to measure).  ``with_chi2``: also
+    return χ²/dof.
+    """
     x, y, sy = (np.asarray(a, dtype=float) for a in (x, y, sy))
     if x.size < 2 or np.ptp(x) == 0:
         raise NoData("fewer than two points for a slope")
-    w = 1.0 / np.where(sy > 0, sy, np.nan) ** 2
-    if not np.all(np.isfinite(w)):
-        w = np.ones_like(x)  # errors missing: unweighted, error from the scatter
-        sy = None
     X = np.column_stack([x, np.ones_like(x)])
+    dof = x.size - 2
+    if not np.all(np.isfinite(sy) & (sy > 0)):
+        w = np.ones_like(x)
+        beta = np.linalg.lstsq(X, y, rcond=None)[0]
+        res = float(np.sum((y - X @ beta) ** 2))
+        cov = np.linalg.inv(X.T @ X) * (res / dof if dof > 0 else math.nan)
+        err = math.nan if not np.all(np.isfinite(sy)) else math.sqrt(max(cov[0, 0], 0.0))
+        out = (float(beta[0]), err)
+        return (*out, math.nan) if with_chi2 else out
+    w = 1.0 / sy**2
     cov = np.linalg.inv(X.T @ (w[:, None] * X))
     beta = cov @ X.T @ (w * y)
-    if sy is None:
-        dof = max(x.size - 2, 1)
-        cov = cov * float(np.sum(w * (y - X @ beta) ** 2)) / dof
-    return float(beta[0]), float(math.sqrt(max(cov[0, 0], 0.0)))
+    chi2 = float(np.sum(w * (y - X @ beta) ** 2))
+    err, r = birge(float(math.sqrt(max(cov[0, 0], 0.0))), chi2, dof)
+    out = (float(beta[0]), err)
+    return (*out, r) if with_chi2 else out
 
 
-def _ev(value, margin, err, where, runs, effect=None, quantity=None):
-    return Evidence(float(value), float(margin), float(err), where, tuple(runs), effect, quantity)
+def _ev(value, margin, err, where, runs, effect=None, quantity=None, chi2_dof=math.nan):
+    return Evidence(
+        float(value),
+        float(margin),
+        float(err),
+        where,
+        tuple(runs),
+        effect,
+        quantity,
+        chi2_dof=float(chi2_dof),
+    )
 
 
-def _value_test(v, e, target, tol, where, runs, quantity=None):
+def _value_test(v, e, target, tol, where, runs, quantity=None, chi2_dof=math.nan):
     """Margin of a value test: tolerance minus the distance from the target."""
-    return _ev(v, tol - abs(v - target), e, where, runs, tol, quantity)
+    return _ev(v, tol - abs(v - target), e, where, runs, tol, quantity, chi2_dof)
 
 
 def _need(evs, why="no parameter point in the claim's range"):
@@ -411,8 +467,9 @@ def _phi_edi0_rises(d):
     for b2, g in r.groupby("B2"):
         if g["phi"].nunique() < 2:
             continue
-        s, e = _slope(g["phi"], g["Phi0_over_iso"], g["Phi0_over_iso_err"])
-        out.append(_ev(s, s, e, f"B2={b2:g}", _runs(*[x for _, x in g.iterrows()])))
+        s, e, c2 = _slope(g["phi"], g["Phi0_over_iso"], g["Phi0_over_iso_err"], True)
+        runs = _runs(*[x for _, x in g.iterrows()])
+        out.append(_ev(s, s, e, f"B2={b2:g}", runs, None, "Phi0_over_iso", c2))
     return _need(out)
 
 
@@ -467,9 +524,9 @@ def _loglog_slopes(s, q, lo, hi, target, tol):
         ok = np.isfinite(v) & (v > 0)
         if ok.sum() < 2:
             continue
-        k, ek = _slope(np.log(g["_pe"][ok]), np.log(v[ok]), e[ok] / v[ok])
+        k, ek, c2 = _slope(np.log(g["_pe"][ok]), np.log(v[ok]), e[ok] / v[ok], True)
         runs = _runs(*[x for _, x in g[ok].iterrows()])
-        out.append(_value_test(k, ek, target, tol, f"φ={phi:g}, B2={b2:g}", runs, q))
+        out.append(_value_test(k, ek, target, tol, f"φ={phi:g}, B2={b2:g}", runs, q, c2))
     if not out:
         raise NoData(f"fewer than two points per family at {lo:g} ≤ Pe ≤ {hi:g}")
     return out
@@ -484,7 +541,7 @@ def _Pe_edi_rest(d):
     q = "Phi_over_Phi0"
 
     def test(v, e, r):
-        return _value_test(v, e, 1.0, 0.1, _at(r), r["_runs"], q)
+        return _value_test(v, e, 1.0, _tol(1.0), _at(r), r["_runs"], q)
 
     return _each_row(s[s["_pe"] < 1], q, test, "no point at Pe < 1")
 
@@ -493,7 +550,7 @@ def _Pe_edi_int(d):
     q = "Phi_int_over_Phi0"
 
     def test(v, e, r):
-        return _value_test(v, e, 1.0, 0.2, _at(r), r["_runs"], q)
+        return _value_test(v, e, 1.0, _tol(1.0), _at(r), r["_runs"], q)
 
     return _each_row(_pe_rows(d, "fig_Pe_edi"), q, test)
 
@@ -515,16 +572,28 @@ def _thinning(s, q="eta_r"):
         (a, ea), (b, eb) = _v(lo, q), _v(hi, q)
         out[(phi, b2)] = (a - b, math.hypot(ea, eb), _runs(lo, hi))
     if not out:
-        raise NoData("no family with runs at both Pe ≈ 1 and Pe ≈ 10³ (half a decade)")
+        raise NoData("no family with runs at both Pe ≈ 1 and Pe ≈ 10³ (within a factor 2)")
     return out
 
 
 def _visc_thinning(d, q="eta_r", fig="fig_visc"):
-    t = _thinning(_pe_rows(d, fig), q)
-    return [
-        _ev(v, v, e, f"φ={phi:g}, B2={b2:g}", runs, _kd_thinning(phi, np.sign(b2)), q)
-        for (phi, b2), (v, e, runs) in t.items()
-    ]
+    """Per family: η(Pe ≈ 1) − η(Pe ≈ 10³) > 0, and the weighted slope of η against log10 Pe
+    over every point between them < 0 (two end points alone pass a family that rises between
+    them; with three or more points the trend must fall as well)."""
+    s = _pe_rows(d, fig)
+    t = _thinning(s, q)
+    out = []
+    for (phi, b2), (v, e, runs) in t.items():
+        eff = _kd_thinning(phi, np.sign(b2))
+        out.append(_ev(v, v, e, f"φ={phi:g}, B2={b2:g}: ends", runs, eff, q))
+        g = s[(s["phi"] == phi) & (s["B2"] == b2)]
+        g = g[(g["_pe"] >= 1.0 / 2.0) & (g["_pe"] <= 2.0e3) & np.isfinite(g[q])]
+        if len(g) < 3:
+            continue
+        k, ek, c2 = _slope(np.log10(g["_pe"]), g[q], g[f"{q}_err"], True)
+        where = f"φ={phi:g}, B2={b2:g}: slope in log10 Pe over {len(g)} points"
+        out.append(_ev(k, -k, ek, where, _runs(*[r for _, r in g.iterrows()]), eff / 3.0, q, c2))
+    return out
 
 
 def _visc_pushers_stronger(d):
@@ -556,10 +625,11 @@ def _visc_phi_stronger(d):
         pts = sorted((phi, v, e, r) for (phi, bb), (v, e, r) in t.items() if bb == b2)
         if len(pts) < 2:
             continue
-        s, es = _slope([p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts])
+        s, es, c2 = _slope([p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts], True)
         phis = np.array([p[0] for p in pts])
         eff = _slope(phis, [_kd_thinning(p, np.sign(b2)) for p in phis], np.ones(len(pts)))[0]
-        out.append(_ev(s, s, es, f"B2={b2:g}", sum((p[3] for p in pts), ()), eff, "eta_r"))
+        runs = sum((p[3] for p in pts), ())
+        out.append(_ev(s, s, es, f"B2={b2:g}", runs, eff, "eta_r", c2))
     return _need(out)
 
 
@@ -571,16 +641,18 @@ def _passive_phi_m(d):
     m = p.groupby("phi").agg(v=("eta_r", "mean"), e=("eta_r_err", "mean"))
     sig = m["e"].to_numpy() if np.all(m["e"].to_numpy() > 0) else None
     try:
-        est, _ = fit_phi_m(m.index.to_numpy(), m["v"].to_numpy(), sig)
+        est, chi2 = fit_phi_m(m.index.to_numpy(), m["v"].to_numpy(), sig)
     except (ValueError, RuntimeError) as err:
         raise NoData(f"passive KD fit failed: {err}") from None
-    return est, _runs(*[r for _, r in p.iterrows()])
+    err, c2 = birge(est.stderr, chi2, len(m) - 1) if sig is not None else (est.stderr, math.nan)
+    return Estimate(est.value, err, est.n_eff), _runs(*[r for _, r in p.iterrows()]), c2
 
 
 def _visc_phi_m(d):
-    est, runs = _passive_phi_m(d)
+    est, runs, c2 = _passive_phi_m(d)
+    where = f"passive, α = 2.5, every γ̇ of the scene; fit χ²/dof = {c2:.3g}"
     return [
-        _value_test(est.value, est.stderr, PAPER_PHI_M, 0.03, "passive, α = 2.5", runs, "eta_r")
+        _value_test(est.value, est.stderr, PAPER_PHI_M, _tol(PAPER_PHI_M), where, runs, "eta_r", c2)
     ]
 
 
@@ -602,14 +674,17 @@ def _passive_scan_phi_m(d):
     evs = []
     for r in scan.itertuples():
         runs = _runs(*[row for _, row in p[p["shear_rate"] == r.shear_rate].iterrows()])
-        where = f"passive, α = 2.5, best γ̇ = {r.shear_rate:g} (all: {listing})"
-        evs.append(_value_test(r.phi_m, r.phi_m_err, PAPER_PHI_M, 0.03, where, runs, "eta_r"))
-    return [max(evs, key=lambda e: e.z if np.isfinite(e.z) else -math.inf)]
+        err, c2 = birge(r.phi_m_err, r.chi2, int(r.n_phi) - 1)
+        where = f"passive, α = 2.5, γ̇ = {r.shear_rate:g}, fit χ²/dof = {c2:.3g} (all: {listing})"
+        evs.append(
+            _value_test(r.phi_m, err, PAPER_PHI_M, _tol(PAPER_PHI_M), where, runs, "eta_r", c2)
+        )
+    return evs
 
 
 def _visc_alpha(sign):
     def compute(d):
-        est_m, runs_m = _passive_phi_m(d)
+        est_m, runs_m, _ = _passive_phi_m(d)
         s = _pe_rows(d, "fig_visc")
         s = s[np.sign(s["B2"]) == sign]
         rows = [r for (_phi, _b2), g in _families(s) for r in [_near(g, 1.0)] if r is not None]
@@ -618,16 +693,16 @@ def _visc_alpha(sign):
         phi = np.array([r["phi"] for r in rows])
         eta = np.array([r["eta_r"] for r in rows])
         sig = np.array([r["eta_r_err"] for r in rows])
+        weighted = bool(np.all(np.isfinite(sig) & (sig > 0)))
         try:
-            est, _ = fit_alpha(phi, eta, sig if np.all(sig > 0) else None, phi_m=est_m.value)
+            est, chi2 = fit_alpha(phi, eta, sig if weighted else None, phi_m=est_m.value)
         except (ValueError, RuntimeError) as err:
             raise NoData(f"KD α fit failed: {err}") from None
-        where = f"{_fam(sign)}, Pe ≈ 1, φ_m = {est_m.value:.3g}"
-        return [
-            _value_test(
-                est.value, est.stderr, PAPER_ALPHA[sign], 0.3, where, _runs(*rows) + runs_m, "eta_r"
-            )
-        ]
+        e, c2 = birge(est.stderr, chi2, len(rows) - 1) if weighted else (est.stderr, math.nan)
+        where = f"{_fam(sign)}, Pe ≈ 1, φ_m = {est_m.value:.3g}, fit χ²/dof = {c2:.3g}"
+        runs = _runs(*rows) + runs_m
+        tol = _tol(PAPER_ALPHA[sign])
+        return [_value_test(est.value, e, PAPER_ALPHA[sign], tol, where, runs, "eta_r", c2)]
 
     return compute
 
@@ -638,12 +713,9 @@ def _visc_grows(d):
     for (b2, gd), g in s.groupby(["B2", "shear_rate"]):
         if g["phi"].nunique() < 2:
             continue
-        k, e = _slope(g["phi"], g["eta_r"], g["eta_r_err"])
-        out.append(
-            _ev(
-                k, k, e, f"B2={b2:g}, γ̇={gd:g}", _runs(*[r for _, r in g.iterrows()]), None, "eta_r"
-            )
-        )
+        k, e, c2 = _slope(g["phi"], g["eta_r"], g["eta_r_err"], True)
+        runs = _runs(*[r for _, r in g.iterrows()])
+        out.append(_ev(k, k, e, f"B2={b2:g}, γ̇={gd:g}", runs, None, "eta_r", c2))
     return _need(out)
 
 
@@ -678,7 +750,13 @@ def _abp_collapse(d):
     res = y - np.polyval(coef, x)
     return [
         _value_test(
-            r, er, 0.0, 0.05, f"ℓ_p={row['ell_p']:.3g}, Pe={row['_pe']:.3g}", row["_runs"], "eta_r"
+            r,
+            er,
+            0.0,
+            _tol(0.0, 1.0),
+            f"ℓ_p={row['ell_p']:.3g}, Pe={row['_pe']:.3g}",
+            row["_runs"],
+            "eta_r",
         )
         for r, er, (_, row) in zip(res, e, a.iterrows())
     ]
@@ -733,7 +811,8 @@ def _takatori_thickening(d):
             continue
         lo, hi = g.iloc[0], g.iloc[-1]
         (v0, e0), (v1, e1) = _v(lo, "eta_r"), _v(hi, "eta_r")
-        th = takatori_brady((2 / 3) * 1.5**2 * np.array([lo["_pe"], hi["_pe"]]), phi, 1.5)
+        # the theory at the group's own ℓ_p (Pe′ = (2/3)ℓ_p²Pe), not 1.5 for every group
+        th = takatori_brady((2 / 3) * float(ell) ** 2 * np.array([lo["_pe"], hi["_pe"]]), phi, ell)
         dth = float(th[1] - th[0])
         where = f"ℓ_p={ell:.3g}, Pe {lo['_pe']:.3g}→{hi['_pe']:.3g}; theory +{dth:.3g}"
         out.append(
@@ -753,10 +832,32 @@ def _swim_stress(d):
         phi = float(r["phi"])
         est = swim_stress_viscosity(phi, Estimate(r["D_xy"], r["D_xy_err"]), r["shear_rate"])
         th = float(takatori_brady(2 * r["shear_rate"] * r["tau_r"], phi, r["ell_p"]))
-        tol = 0.1 * max(1.0, abs(th - float(krieger_dougherty(phi))))
+        tol = _tol(th)
         where = f"ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}; eq:Takatori {th:.3g}"
-        out.append(_value_test(est.value, est.stderr, th, tol, where, r["_runs"], "D_xy"))
+        ev = _value_test(est.value, est.stderr, th, tol, where, r["_runs"], "D_xy")
+        ev.settled = asymptotic_window(r.get("window", math.nan), r["tau_r"], r["shear_rate"])
+        if not ev.settled:
+            ev.where += "; window below 10 τ_r or 10/γ̇: not asymptotic"
+        out.append(ev)
     return _need(out)
+
+
+#: An eq:msd fit (D_xy, D_yy, D0) needs a window of this many orientation memories
+#: (τ_r; for shakers their τ_p) and shear times 1/γ̇; shorter gives "not at steady state".
+ASYMPTOTIC_WINDOWS = 10.0
+
+
+def asymptotic_window(window, tau_r, shear_rate) -> bool:
+    """Whether a steady window is long enough for the t → ∞ limits of eq:msd."""
+    w = float(window) if window is not None and pd.notna(window) else math.nan
+    if not np.isfinite(w):
+        return False
+    need = 0.0
+    if tau_r is not None and pd.notna(tau_r) and np.isfinite(float(tau_r)):
+        need = max(need, ASYMPTOTIC_WINDOWS * float(tau_r))
+    if shear_rate is not None and pd.notna(shear_rate) and float(shear_rate) > 0:
+        need = max(need, ASYMPTOTIC_WINDOWS / float(shear_rate))
+    return w >= need
 
 
 # -- fig:nsd ------------------------------------------------------------------
@@ -778,7 +879,9 @@ def _nsd_small(kind):
                 if np.isfinite(v):
                     where = f"{q.split('_')[0]}, φ={r['phi']:g}, B2={r['B2']:g}, ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}"
                     out.append(
-                        _value_test(v, e, 0.0, 0.05, where.replace(", ℓ_p=nan", ""), r["_runs"], q)
+                        _value_test(
+                            v, e, 0.0, _tol(0.0, 1.0), where.replace(", ℓ_p=nan", ""), r["_runs"], q
+                        )
                     )
         return _need(out, "no point at Pe ≤ 10")
 
@@ -788,14 +891,14 @@ def _nsd_small(kind):
 def _nsd_negative(kind, q):
     def compute(d):
         s = _nsd_rows(d, kind)
-        s = s[s["_pe"] >= 100]
+        s = s[s["_pe"] > 10]  # the paper: "otherwise", i.e. beyond Pe ≲ 10
         out = []
         for _, r in s.iterrows():
             v, e = _v(r, q)
             if np.isfinite(v):
                 where = f"φ={r['phi']:g}, B2={r['B2']:g}, ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}"
                 out.append(_ev(v, -v, e, where.replace(", ℓ_p=nan", ""), r["_runs"], None, q))
-        return _need(out, "no point at Pe ≥ 100")
+        return _need(out, "no point at Pe > 10")
 
     return compute
 
@@ -811,7 +914,7 @@ def _nsd_abp_n2(d):
         raise NoData("no ABP run at Pe ≈ 1")
     v, e = _v(r, "N2_over_Pi0")
     where = f"ℓ_p={r['ell_p']:.3g}, Pe={r['_pe']:.3g}"
-    return [_value_test(v, e, 0.02, 0.05, where, r["_runs"], "N2_over_Pi0")]
+    return [_value_test(v, e, 0.02, _tol(0.02, 1.0), where, r["_runs"], "N2_over_Pi0")]
 
 
 # -- fig:pxpy ------------------------------------------------------------------
@@ -841,7 +944,7 @@ def _pxpy_zero(d):
     s = s[(s["_pe"] > 10) & (s["_pe"] <= 100)]
 
     def test(v, e, r):
-        return _value_test(v, e, 0.0, 0.01, _at(r), r["_runs"], "pxpy")
+        return _value_test(v, e, 0.0, _tol(0.0, PXPY_UNIT), _at(r), r["_runs"], "pxpy")
 
     return _each_row(s, "pxpy", test, "no point at 10 < Pe ≤ 100")
 
@@ -933,6 +1036,10 @@ def _sphere_mean(g, fn):
 
 
 def _map_ori(sign):
+    """Pullers along the flow: ⟨p_x²⟩ exceeds both ⟨p_y²⟩ and ⟨p_z²⟩ (an isotropic map, 1/3 each,
+    fails); pushers perpendicular to it: ⟨p_x²⟩ below the isotropic 1/3 (a director in the
+    y–z plane may prefer y or z: both are perpendicular to the flow)."""
+
     def compute(d):
         out = []
         for r, g, pe in _long_points(
@@ -943,13 +1050,20 @@ def _map_ori(sign):
         ):
             if not (10 < pe <= 100):
                 continue
-            m, e = _sphere_mean(g, lambda v: v[:, 0] ** 2)
+            (mx, ex), (my, ey), (mz, ez) = (
+                _sphere_mean(g, lambda v, k=k: v[:, k] ** 2) for k in range(3)
+            )
+            if sign > 0:  # along the flow: x the preferred axis
+                other, eo = (my, ey) if my > mz else (mz, ez)
+            else:  # perpendicular to it: the flow component below isotropy
+                other, eo = 1.0 / 3.0, 0.0
+            where = f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={pe:.3g}; ⟨p_y²⟩={my:.3g}, ⟨p_z²⟩={mz:.3g}"
             out.append(
                 _ev(
-                    m,
-                    sign * (m - 1 / 3),
-                    e,
-                    f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={pe:.3g}",
+                    mx,
+                    sign * (mx - other),
+                    math.hypot(ex, eo),
+                    where,
                     (r["_run"],),
                     None,
                     "nematic",
@@ -1069,7 +1183,9 @@ def _adf(mode):
                     top[r["B2"]] = (r, g, pe)
             pts = [p for p in top.values() if p[2] >= 100]
         for r, g, pe in pts:
-            if mode == "pe10" and not (abs(math.log10(pe / 10.0)) <= 0.5 if pe > 0 else False):
+            if mode == "pe10" and not (
+                abs(math.log10(pe / 10.0)) <= PE_APPROX if pe > 0 else False
+            ):
                 continue
             if mode == "pe10":
                 (a, ea), (b, eb) = _quadrants(g, [(0, 45)]), _quadrants(g, [(0, 180)])
@@ -1077,12 +1193,14 @@ def _adf(mode):
                 (a, ea), (b, eb) = _quadrants(g, [(90, 180)]), _quadrants(g, [(0, 90)])
             where = f"φ={r['phi']:g}, B2={r['B2']:g}, γ̇={r['shear_rate']:g}, Pe={pe:.3g}"
             if mode == "rest":
-                out.append(_value_test(a - b, math.hypot(ea, eb), 0.0, 0.1, where, (r["_run"],)))
+                out.append(
+                    _value_test(a - b, math.hypot(ea, eb), 0.0, _tol(0.0, 1.0), where, (r["_run"],))
+                )
             else:
                 out.append(_ev(a - b, a - b, math.hypot(ea, eb), where, (r["_run"],)))
         if not out:
             raise NoData(
-                {"rest": "no γ̇ = 0 run", "pe10": "no run at Pe ≈ 10 (half a decade)"}.get(
+                {"rest": "no γ̇ = 0 run", "pe10": "no run at Pe ≈ 10 (within a factor 2)"}.get(
                     mode, "no run at Pe ≥ 100"
                 )
             )
@@ -1102,10 +1220,10 @@ def _doublets(d, kind_sel):
 def _map_ori_r_shakers(d):
     out = []
     for r, pe, m, e in _doublets(d, lambda r: r["kind"] == "shaker" and r["shear_rate"] > 0):
-        if pe > 0 and abs(math.log10(pe / 10.0)) <= 0.5:
+        if pe > 0 and abs(math.log10(pe / 10.0)) <= PE_APPROX:
             out.append(_ev(m, m, e, f"φ={r['phi']:g}, B2={r['B2']:g}, Pe={pe:.3g}", (r["_run"],)))
     if not out:
-        raise NoData("no shaker run at Pe ≈ 10 (half a decade)")
+        raise NoData("no shaker run at Pe ≈ 10 (within a factor 2)")
     return out
 
 
@@ -1113,7 +1231,7 @@ def _map_ori_r_abps(d):
     sh = [
         x
         for x in _doublets(d, lambda r: r["kind"] == "shaker" and r["shear_rate"] > 0)
-        if x[1] > 0 and abs(math.log10(x[1] / 10.0)) <= 0.5
+        if x[1] > 0 and abs(math.log10(x[1] / 10.0)) <= PE_APPROX
     ]
     ab = _doublets(d, lambda r: r["kind"] == "abp" and r["shear_rate"] > 0)
     if not sh or not ab:
@@ -1245,6 +1363,7 @@ CLAIMS: tuple[Claim, ...] = (
         "Φ0/Φ_iso > 1 at every φ, for pullers and pushers",
         "sign",
         _phi_edi0_enhanced,
+        "cannot discriminate between interaction models: any dissipative interaction passes",
     ),
     _c(
         "phi_edi0.rises",
@@ -1259,6 +1378,7 @@ CLAIMS: tuple[Claim, ...] = (
         "The interparticle part of Φ0 is negative (−n⟨xF_ext : E_s⟩ < 0)",
         "sign",
         _phi_edi0_inter,
+        "cannot discriminate between interaction models: any repulsion passes",
     ),
     _c(
         "phi_edi0.hydro_pullers",
@@ -1280,16 +1400,18 @@ CLAIMS: tuple[Claim, ...] = (
         "Φ ≈ Φ0 at Pe < 1 (|Φ/Φ0 − 1| ≤ 0.1)",
         "value",
         _Pe_edi_rest,
-        "Φ/Φ0 ≈ 1, tolerance 0.1 (our choice)",
+        "Φ/Φ0 ≈ 1 ± 0.1 (tolerance rule, unit 1)",
         "tolerance",
     ),
     _c(
         "Pe_edi.Pe2",
         "fig_Pe_edi",
-        "Φ/Φ0 ∝ Pe² at Pe ≫ 1 (log–log slope 2 ± 0.3 over Pe ≥ 30)",
+        "Φ/Φ0 ∝ Pe² at Pe ≫ 1 (log–log slope 2 ± 0.2 over Pe ≥ 30)",
         "slope",
-        lambda d: _loglog_slopes(_pe_rows(d, "fig_Pe_edi"), "Phi_over_Phi0", 30, np.inf, 2.0, 0.3),
-        "slope 2, tolerance 0.3 (our choice)",
+        lambda d: _loglog_slopes(
+            _pe_rows(d, "fig_Pe_edi"), "Phi_over_Phi0", 30, np.inf, 2.0, _tol(2.0)
+        ),
+        "slope 2 ± 0.2 (tolerance rule)",
         "tolerance",
     ),
     _c(
@@ -1297,34 +1419,37 @@ CLAIMS: tuple[Claim, ...] = (
         "fig_Pe_edi",
         "ε_r is independent of Pe for Pe ≳ 100 (log–log slope 0 ± 0.1)",
         "slope",
-        lambda d: _loglog_slopes(_pe_rows(d, "fig_Pe_edi"), "eps_r", 100, np.inf, 0.0, 0.1),
-        "slope 0, tolerance 0.1 (our choice)",
+        lambda d: _loglog_slopes(
+            _pe_rows(d, "fig_Pe_edi"), "eps_r", 100, np.inf, 0.0, _tol(0.0, 1.0)
+        ),
+        "slope 0 ± 0.1 (tolerance rule, unit 1); cannot discriminate: passive spheres pass it too",
         "tolerance",
     ),
     _c(
         "Pe_edi.int_one",
         "fig_Pe_edi",
-        "Φ_int/Φ0 ≈ 1 at every Pe (|Φ_int/Φ0 − 1| ≤ 0.2)",
+        "Φ_int/Φ0 ≈ 1 at every Pe (|Φ_int/Φ0 − 1| ≤ 0.1)",
         "value",
         _Pe_edi_int,
-        "Φ_int/Φ0 ≈ 1, tolerance 0.2 (our choice)",
+        "Φ_int/Φ0 ≈ 1 ± 0.1 (tolerance rule, unit 1)",
         "tolerance",
     ),
     _c(
         "Pe_edi.ext_Pe2",
         "fig_Pe_edi",
-        "Φ_ext/Φ0 ∝ Pe² over the whole Pe range (log–log slope 2 ± 0.3)",
+        "Φ_ext/Φ0 ∝ Pe² over the whole Pe range (log–log slope 2 ± 0.2)",
         "slope",
         lambda d: _loglog_slopes(
-            _pe_rows(d, "fig_Pe_edi"), "Phi_ext_over_Phi0", 0, np.inf, 2.0, 0.3
+            _pe_rows(d, "fig_Pe_edi"), "Phi_ext_over_Phi0", 0, np.inf, 2.0, _tol(2.0)
         ),
-        "slope 2, tolerance 0.3 (our choice)",
+        "slope 2 ± 0.2 (tolerance rule)",
         "tolerance",
     ),
     _c(
         "visc.thinning",
         "fig_visc",
-        "Shear thinning: η_r(Pe ≈ 1) > η_r(Pe ≈ 10³) for each φ and sign of B2",
+        "Shear thinning: η_r(Pe ≈ 1) > η_r(Pe ≈ 10³) for each φ and sign of B2, and η_r falls "
+        "with log Pe over the points between",
         "inequality",
         _visc_thinning,
         "",
@@ -1354,7 +1479,7 @@ CLAIMS: tuple[Claim, ...] = (
         "Passive Krieger–Dougherty fit at α = 2.5: φ_m ≈ 0.66",
         "value",
         _visc_phi_m,
-        "φ_m = 0.66, tolerance 0.03 (our choice)",
+        "φ_m = 0.66 ± 0.066 (tolerance rule); the paper gives no shear rate for its passive runs: every rate of the scene enters one fit",
         "tolerance",
     ),
     _c(
@@ -1363,7 +1488,7 @@ CLAIMS: tuple[Claim, ...] = (
         "KD α ≈ 3.3 for pullers at Pe ≈ 1, with the passive φ_m",
         "value",
         _visc_alpha(1),
-        "α = 3.3, tolerance 0.3 (our choice)",
+        "α = 3.3 ± 0.33 (tolerance rule)",
         "tolerance",
     ),
     _c(
@@ -1372,7 +1497,7 @@ CLAIMS: tuple[Claim, ...] = (
         "KD α ≈ 3.7 for pushers at Pe ≈ 1, with the passive φ_m",
         "value",
         _visc_alpha(-1),
-        "α = 3.7, tolerance 0.3 (our choice)",
+        "α = 3.7 ± 0.37 (tolerance rule)",
         "tolerance",
     ),
     _c(
@@ -1385,10 +1510,10 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "visc_phi10.abp_collapse",
         "fig_visc_phi10",
-        "ABP η_r collapses over ℓ_p: residuals about one curve in log Pe within ±0.05 (Pe ≥ 0.1)",
+        "ABP η_r collapses over ℓ_p: residuals about one curve in log Pe within ±0.1 (Pe ≥ 0.1)",
         "value",
         _abp_collapse,
-        "collapse, tolerance 0.05 in η_r (our choice)",
+        "collapse: residuals 0 ± 0.1 in η_r (tolerance rule, unit 1)",
         "tolerance",
     ),
     _c(
@@ -1403,7 +1528,7 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "visc_phi10.takatori_thickening",
         "fig_visc_phi10",
-        "eq:Takatori at ℓ_p = 1.5 thickens at Pe ≲ 4 where the ABPs do not "
+        "eq:Takatori at each group's ℓ_p thickens at Pe ≲ 4 where the ABPs do not "
         "(theory's rise minus the measured rise > 0)",
         "inequality",
         _takatori_thickening,
@@ -1416,52 +1541,52 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r from the swim stress with the fitted D_xy agrees with eq:Takatori (within 10 %)",
         "value",
         _swim_stress,
-        "tolerance 0.1·max(1, |eq:Takatori − η_r,∞|) (our choice)",
+        "eq:Takatori ± 10 % (tolerance rule); the eq:msd fit needs a window of 10 τ_r and 10/γ̇",
         "tolerance",
     ),
     _c(
         "nsd.small_Pe_shakers",
         "fig_nsd",
-        "N1/Π0 ≈ 0 and N2/Π0 ≈ 0 at Pe ≲ 10 for shakers (±0.05)",
+        "N1/Π0 ≈ 0 and N2/Π0 ≈ 0 at Pe ≲ 10 for shakers (±0.1)",
         "value",
         _nsd_small("shaker"),
-        "0, tolerance 0.05 (our choice)",
+        "0 ± 0.1 (tolerance rule, unit 1: Π0)",
         "tolerance",
     ),
     _c(
         "nsd.small_Pe_abps",
         "fig_nsd",
-        "N1/Π0 ≈ 0 and N2/Π0 ≈ 0 at Pe ≲ 10 for ABPs (±0.05)",
+        "N1/Π0 ≈ 0 and N2/Π0 ≈ 0 at Pe ≲ 10 for ABPs (±0.1)",
         "value",
         _nsd_small("abp"),
-        "0, tolerance 0.05 (our choice)",
+        "0 ± 0.1 (tolerance rule, unit 1: Π0)",
         "tolerance",
     ),
     _c(
         "nsd.N1_negative_shakers",
         "fig_nsd",
-        "N1/Π0 < 0 at Pe ≫ 10 (Pe ≥ 100) for shakers",
+        "N1/Π0 < 0 at Pe > 10 (the paper's otherwise of Pe ≲ 10) for shakers",
         "sign",
         _nsd_negative("shaker", "N1_over_Pi0"),
     ),
     _c(
         "nsd.N2_negative_shakers",
         "fig_nsd",
-        "N2/Π0 < 0 at Pe ≫ 10 (Pe ≥ 100) for shakers",
+        "N2/Π0 < 0 at Pe > 10 (the paper's otherwise of Pe ≲ 10) for shakers",
         "sign",
         _nsd_negative("shaker", "N2_over_Pi0"),
     ),
     _c(
         "nsd.N1_negative_abps",
         "fig_nsd",
-        "N1/Π0 < 0 at Pe ≫ 10 (Pe ≥ 100) for ABPs",
+        "N1/Π0 < 0 at Pe > 10 (the paper's otherwise of Pe ≲ 10) for ABPs",
         "sign",
         _nsd_negative("abp", "N1_over_Pi0"),
     ),
     _c(
         "nsd.N2_negative_abps",
         "fig_nsd",
-        "N2/Π0 < 0 at Pe ≫ 10 (Pe ≥ 100) for ABPs",
+        "N2/Π0 < 0 at Pe > 10 (the paper's otherwise of Pe ≲ 10) for ABPs",
         "sign",
         _nsd_negative("abp", "N2_over_Pi0"),
     ),
@@ -1471,7 +1596,7 @@ CLAIMS: tuple[Claim, ...] = (
         "ABPs, ℓ_p = 10, Pe ≈ 1: N2/Π0 ≈ 0.02, not the swim-stress theory's 0.96",
         "value",
         _nsd_abp_n2,
-        "N2/Π0 = 0.02, tolerance 0.05 (our choice)",
+        "N2/Π0 = 0.02 ± 0.1 (tolerance rule, unit 1: Π0)",
         "tolerance",
     ),
     _c(
@@ -1495,10 +1620,10 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "pxpy.zero_mid_Pe",
         "fig_pxpy",
-        "⟨p_x p_y⟩ ≈ 0 at 10 ≲ Pe ≲ 100 (±0.01)",
+        "⟨p_x p_y⟩ ≈ 0 at 10 ≲ Pe ≲ 100 (±0.05)",
         "value",
         _pxpy_zero,
-        "0, tolerance 0.01 (our choice)",
+        "0 ± 0.05 (tolerance rule, unit 1/2: the largest |p_x p_y|)",
         "tolerance",
     ),
     _c(
@@ -1529,7 +1654,7 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "map_ori.pullers_flow",
         "fig_map_ori",
-        "At 10 ≲ Pe ≲ 100 pullers orient along the flow: ⟨p_x²⟩ from P(p) > 1/3",
+        "At 10 ≲ Pe ≲ 100 pullers orient along the flow: ⟨p_x²⟩ from P(p) exceeds ⟨p_y²⟩ and ⟨p_z²⟩",
         "sign",
         _map_ori(1),
     ),
@@ -1584,7 +1709,7 @@ CLAIMS: tuple[Claim, ...] = (
         "At Pe = 0 the contact shell is isotropic: g(compression) − g(extension) ≈ 0 (±0.1)",
         "value",
         _adf("rest"),
-        "0, tolerance 0.1 (our choice)",
+        "0 ± 0.1 (tolerance rule, unit 1: g)",
         "tolerance",
     ),
     _c(
@@ -1622,7 +1747,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.396 ± 0.078 for pullers (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("pullers"),
-        "1.396; tolerance 0.078 = the paper's standard deviation of the time series",
+        "1.396; tolerance 0.078 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
         "tolerance",
     ),
     _c(
@@ -1631,7 +1756,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.451 ± 0.062 for pushers (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("pushers"),
-        "1.451; tolerance 0.062 = the paper's standard deviation of the time series",
+        "1.451; tolerance 0.062 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
         "tolerance",
     ),
     _c(
@@ -1640,7 +1765,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.336 ± 0.028 for ABPs, ℓ_p = 10 (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("abps"),
-        "1.336; tolerance 0.028 = the paper's standard deviation of the time series",
+        "1.336; tolerance 0.028 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
         "tolerance",
     ),
     _c(
@@ -1655,10 +1780,10 @@ CLAIMS: tuple[Claim, ...] = (
     _c(
         "visc.phi_m_scan",
         "fig_passive_scan",
-        "The passive φ_m ≈ 0.66 (α = 2.5) holds at some shear rate of a scan over γ̇",
+        "The passive φ_m ≈ 0.66 (α = 2.5) holds at every shear rate of a scan over γ̇",
         "value",
         _passive_scan_phi_m,
-        "φ_m = 0.66 at γ̇ = 1 in the paper; tolerance 0.03 (our choice), best rate",
+        "φ_m = 0.66 ± 0.066 (tolerance rule) at every rate of the scan: the paper gives no shear rate",
         "tolerance",
     ),
 )
@@ -1817,11 +1942,15 @@ def evaluate(data: ClaimData, costs: dict | None = None, claims=CLAIMS) -> pd.Da
         except NoData as err:
             ev, note = [], str(err)
         for e in ev:
-            e.settled = data.is_settled(e.runs)
+            e.settled = e.settled and data.is_settled(e.runs)
         v, z, w = verdict(ev)
         unsettled = sum(not e.settled for e in ev)
         if unsettled:
             note = f"{unsettled} of {len(ev)} points not at steady state"
+        no_err = sum(not (np.isfinite(e.err) and np.isfinite(e.margin)) for e in ev)
+        if no_err:
+            why = f"{no_err} of {len(ev)} points without an error (NaN or missing): no verdict on them"
+            note = (note + "; " if note else "") + why
         lost = data.failed.get(c.figure, 0)
         if lost:
             note = (note + "; " if note else "") + f"{lost} failed runs left out"
@@ -1835,6 +1964,7 @@ def evaluate(data: ClaimData, costs: dict | None = None, claims=CLAIMS) -> pd.Da
                 "figure": c.figure,
                 "label": c.label,
                 "statement": c.statement,
+                "quote": QUOTES.get(c.id, ""),
                 "test": c.test,
                 "verdict": v,
                 "z": z,
@@ -1845,6 +1975,7 @@ def evaluate(data: ClaimData, costs: dict | None = None, claims=CLAIMS) -> pd.Da
                 "points": len(ev),
                 "runs": len(runs),
                 "n_eff_min": data.neff(runs, w.quantity) if w else math.nan,
+                "fit_chi2_dof": w.chi2_dof if w else math.nan,
                 "paper": c.paper,
                 "effect_source": c.effect_source if ev else "",
                 "cost_cpu_hours": cost["cpu_hours"],
@@ -1873,8 +2004,12 @@ def claims_markdown(df: pd.DataFrame, title: str = "Claims of the paper and thei
         " · ".join(f"{v}: {int(counts.get(v, 0))}" for v in VERDICTS),
         "",
         "z = margin/error of the weakest point (> 0 on the claim's side); reproduced at z ≥ 2, "
-        "contradicted at z ≤ −2. Errors: block-average standard errors, across seeds the larger "
-        "of the within-run and the across-seed error. Cost: CPU-hours to bring each undecided "
+        "contradicted at z ≤ −2; a point without an error gets no verdict. Errors: per-run "
+        "errors whose correlation time is floored by the orientation memory "
+        "(fsd.analysis.estimate.cover; results/claims/calibration.csv checks them over seeds), "
+        "across seeds the larger of the within-run and the across-seed error; fits carry their "
+        "χ²/dof and a Birge-inflated error. '≈' by one rule: within 10 % of max(|x|, the "
+        "quantity's unit). Cost: CPU-hours to bring each undecided "
         "point to 2σ if the effect has the paper's size, assuming error ∝ (N·T)^(-1/2) beyond the "
         "correlation time (runs lengthened; benchmark CPU time ∝ t_end).",
         "",
@@ -1911,6 +2046,13 @@ def claims_markdown(df: pd.DataFrame, title: str = "Claims of the paper and thei
             ]
             lines.append("| " + " | ".join(cell(c) for c in cells) + " |")
         lines.append("")
+        for _, r in g.iterrows():
+            if r.get("quote"):
+                lines.append(f"> **Paper:** ({r['id']}) {' '.join(str(r['quote']).split())}")
+                lines.append(">")
+        if lines[-1] == ">":
+            lines[-1] = ""
+
     return "\n".join(lines)
 
 
