@@ -4,6 +4,10 @@
 # Snakemake would otherwise load on top of a --profile and cap jobs at 2 cores)
 # Run it from a login node inside tmux/screen; set your account and partition.
 executor: slurm
+# Job states come from sacct (accounting through slurmdbd).  A cluster without
+# it (sacct: "Slurm accounting storage is disabled") needs squeue instead:
+#   slurm-status-command: squeue      (MinJobAge >= 3 x the first check, 40 s)
+# (tests/test_slurm.py passes both on the command line; workflow/README.md, "Cluster")
 jobs: 200
 latency-wait: 60
 rerun-incomplete: true
