@@ -11,6 +11,7 @@ scenes:
   shakers:
     description: "pullers and pushers, B2 = +-0.2"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -27,6 +28,7 @@ scenes:
   abps:
     description: "ABPs, l_p = 3"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -55,6 +57,7 @@ scenes:
   size:
     description: "size dependence at a small shear rate"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}

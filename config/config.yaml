@@ -154,8 +154,9 @@ description: "default, reduced scale: N = 128 (size scene 128-256), fsd, adaptiv
 reduce: {groups: 8}
 scenes:
   shakers:
-    description: "tab:shakers, reduced: 4 phi, B2 = +-0.2, 4 shear rates (Pe >~ 8), 2 seeds; rest states from scene d0"
+    description: "tab:shakers, reduced: 4 phi, B2 = +-0.2, 4 shear rates (Pe >~ 8), 3 seeds; rest states from scene d0"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -163,7 +164,7 @@ scenes:
     phi: [0.1, 0.2, 0.3, 0.4]
     cases: [{B2: 0.2}, {B2: -0.2}]
     shear_rate: [0.1, 0.3, 1, 3]   # lower rates cut; rest: scene d0 (header)
-    seeds: [1, 2]          # averaged per point, error across seeds (header)
+    seeds: [1, 2, 3]       # averaged per point, error across seeds; three: each point an ensemble
     dt: 0.025
     t_end: {min: 40, strain: 40, max: 400}  # 400 at gamma-dot = 0.1, 133.4 at 0.3, 40 at 1 and 3 (header)
     output: {frame_every: 4, series_every: 1, checkpoint_every: 200}
@@ -171,6 +172,7 @@ scenes:
   shakers_rest:
     description: "seeds 2 and 3 of the d0 rest run of pullers at phi = 0.1, whose one seed drifts (header)"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced
     integrator: adaptive
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -186,6 +188,7 @@ scenes:
   abps:
     description: "tab:ABPs: five persistence lengths at phi = 0.1"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -219,6 +222,7 @@ scenes:
   size:
     description: "fig:eta-N: size dependence at a small shear rate"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -233,6 +237,7 @@ scenes:
   decider:
     description: "pullers against pushers at phi = 0.4, Pe ~ 3 (header): <p_x p_y> and eta_r"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -248,6 +253,7 @@ scenes:
   d0:
     description: "long rest runs of shakers for D0 (fsd.analysis.d0)"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced
     integrator: adaptive
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}

@@ -33,6 +33,7 @@ scenes:
   d0:
     description: "long rest runs of shakers for D0 (fsd.analysis.d0)"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced
     integrator: adaptive
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -48,6 +49,7 @@ scenes:
   d0_scaling:
     description: "B2 = 0.1 at phi = 0.4: the tau_a scaling of D0 (header)"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced
     integrator: adaptive
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}

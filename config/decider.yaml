@@ -47,6 +47,7 @@ scenes:
   decider:
     description: "pullers against pushers at phi = 0.4, Pe ~ 3 (header): <p_x p_y> and eta_r"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}

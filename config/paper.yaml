@@ -58,6 +58,7 @@ scenes:
   shakers:
     description: "tab:shakers rows 1-3"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -76,6 +77,7 @@ scenes:
   shakers_rest:
     description: "tab:shakers row 4: phi = 5 %, 15 %, ..., 45 % at rest"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -92,6 +94,7 @@ scenes:
   abps:
     description: "tab:ABPs"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -128,6 +131,7 @@ scenes:
   size:
     description: "appendix fig:eta-N: N = 1024 to 8192 at phi = 0.1, gamma-dot = 1e-3"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}

@@ -64,6 +64,7 @@ scenes:
   shakers:
     description: "tab:shakers at B2 = +-0.2: 4 phi, 9 shear rates (Pe ~ 0.4-600), 4 seeds"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -80,6 +81,7 @@ scenes:
   shakers_rest:
     description: "tab:shakers last row: extra phi without shear"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -95,6 +97,7 @@ scenes:
   abps:
     description: "tab:ABPs: five persistence lengths at phi = 0.1"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
@@ -128,6 +131,7 @@ scenes:
   size:
     description: "fig:eta-N: size dependence at a small shear rate"
     model: fsd
+    repulsion: {F0: 10.0, kappa: 100.0, roughness: 0.0031622776601683794, k_n: 10000.0}  # the authors' contact law (docs/contact_law.md)
     orientations: balanced  # sets of eight: no initial <p>, <p_x p_y> (header)
     integrator: adaptive   # heun at dt_max, smaller steps only where needed (header)
     adaptive: {dt_max: 0.025, tolerance: 0.1, gap_fraction: 1.0}
