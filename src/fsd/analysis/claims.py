@@ -1269,6 +1269,16 @@ def _size_cases(d):
     return out
 
 
+#: What the appendix's numbers (l. 659) are taken to be, and why it is uncertain.
+_ETA_N_READING = (
+    "N = 8192 and γ̇ = 10⁻³ are our reading of the appendix; its quoted Pe ≈ 0.775, 0.936 "
+    "and 0.060 match γ̇ = 0.01 instead (the packaged D0 of pullers and pushers at φ = 0.1 "
+    "give Pe = 0.81 and 0.99 there; ABPs at ℓ_p = 10 give 0.060 with a D0 of 0.75 times the "
+    "ideal U_s²τ_r/3), against 0.08, 0.10 and 0.005 at γ̇ = 10⁻³: the values may be the "
+    "first points of fig:visc-phi10(a), which the appendix says agree with N = 8192"
+)
+
+
 def _eta_N_value(case):
     def compute(d):
         rows = _size_cases(d).get(case)
@@ -1747,7 +1757,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.396 ± 0.078 for pullers (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("pullers"),
-        "1.396; tolerance 0.078 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
+        f"1.396; tolerance 0.078 = the paper's ±, read as the standard deviation of the time series; {_ETA_N_READING}",
         "tolerance",
     ),
     _c(
@@ -1756,7 +1766,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.451 ± 0.062 for pushers (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("pushers"),
-        "1.451; tolerance 0.062 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
+        f"1.451; tolerance 0.062 = the paper's ±, read as the standard deviation of the time series; {_ETA_N_READING}",
         "tolerance",
     ),
     _c(
@@ -1765,7 +1775,7 @@ CLAIMS: tuple[Claim, ...] = (
         "η_r = 1.336 ± 0.028 for ABPs, ℓ_p = 10 (N = 8192, φ = 0.1, γ̇ = 10⁻³)",
         "value",
         _eta_N_value("abps"),
-        "1.336; tolerance 0.028 = the paper's ±, read as the standard deviation of the time series; N = 8192 and γ̇ = 10⁻³ are our reading of the appendix (it quotes Pe ≈ 0.775, 0.936, 0.060)",
+        f"1.336; tolerance 0.028 = the paper's ±, read as the standard deviation of the time series; {_ETA_N_READING}",
         "tolerance",
     ),
     _c(
