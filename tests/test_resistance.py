@@ -191,3 +191,20 @@ def test_cutoff_jump_is_the_lubrication_value_at_r_lub():
 def test_rejects_contact_and_overlap():
     with pytest.raises(ValueError):
         R.resistance_scalars(np.array([2.5, 2.0]))
+
+
+def test_rinf_scalars_do_not_depend_on_the_blas_threads():
+    """The cached lubrication interpolants must be the same bits whether a
+    process first builds them inside a solve (one BLAS thread) or outside:
+    a threaded product rounded them differently by up to 1e-9, which made a
+    resumed run differ from its uninterrupted one."""
+    from threadpoolctl import threadpool_limits
+
+    from fsd.operators.resistance import RINF_STEP, rinf_scalars
+
+    knots = 2.0 + RINF_STEP * np.arange(-4, 505)
+    with threadpool_limits(limits=1, user_api="blas"):
+        one = rinf_scalars(knots)
+    with threadpool_limits(limits=2, user_api="blas"):
+        two = rinf_scalars(knots)
+    assert np.array_equal(one, two)

@@ -50,6 +50,7 @@ from importlib import resources
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
+from threadpoolctl import threadpool_limits
 
 from ..kernels import lubrication as _lub
 from ..kernels import rpy as _rpy
@@ -130,8 +131,17 @@ def rinf_scalars(s) -> np.ndarray:
     """(…, 22) scalars of R2B∞ = D (M2B∞)⁻¹ D, M2B∞ the RPY pair mobility.
 
     The r ≥ 2 RPY formulas are used as given, also for the few s slightly
-    below 2 that pad the spline knots (``rinf_spline``).
+    below 2 that pad the spline knots (``rinf_spline``).  BLAS runs on one
+    thread here: a threaded product rounds differently (by up to 1e-9 in the
+    cached interpolants), so the same process would otherwise compute other
+    lubrication bits depending on whether its first build ran inside a solve
+    (which limits BLAS to one thread) or outside.
     """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _rinf_scalars(s)
+
+
+def _rinf_scalars(s) -> np.ndarray:
     s = np.asarray(s, dtype=np.float64)
     out = np.empty(s.shape + (22,))
     proj = np.linalg.pinv(_lub.tensor_form_basis(_EZ))  # least-squares projection
