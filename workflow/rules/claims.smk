@@ -42,15 +42,6 @@ rule fig_claims:
         "../scripts/fig_claims.py"
 
 
-def calibration_d0(wildcards=None):
-    """The D0 table whose orientation memories floor the errors (rule d0_table's, else packaged)."""
-    if D0_RUNS:
-        return "results/tables/d0.csv"
-    from fsd.analysis.d0 import packaged_d0_path
-
-    return packaged_d0_path()
-
-
 rule error_calibration:
     """Do the per-run errors cover?  chi2/dof of independent seeds' values against their errors."""
     input:
@@ -58,7 +49,7 @@ rule error_calibration:
         scalars=lambda wc: claims_inputs(CFG, set(ARCHIVED) if CFG.archived_only else None)[
             "run_scalars"
         ],
-        d0=calibration_d0,
+        d0=lambda wc: d0_table_path(),
     output:
         csv="results/claims/calibration.csv",
         pdf="results/figures/fig_calibration.pdf",

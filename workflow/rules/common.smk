@@ -114,12 +114,14 @@ if CFG.archived_only:
     D0_RUNS = [name for name in D0_RUNS if name in ARCHIVED]
 
 
-def d0_table_path(fig):
+def d0_table_path(fig=None):
     """The D0 table of the shakers' Pe: rule d0_table's (D0_RUNS), else the packaged one.
 
     Only figures of the shaker families use Pe; the others (fig_eta_N: scene size)
-    get none, so that their target does not run the D0 runs."""
-    if not {"shakers", "decider"} & set(FIGURES[fig]):
+    get none, so that their target does not run the D0 runs.  Without a figure
+    (the error calibration, whose floors are the table's orientation memories)
+    the table is always given."""
+    if fig is not None and not {"shakers", "decider"} & set(FIGURES[fig]):
         return []
     if D0_RUNS:
         return "results/tables/d0.csv"
