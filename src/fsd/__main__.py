@@ -41,47 +41,10 @@ def _parser() -> argparse.ArgumentParser:
     k = sub.add_parser("cost", help="expected CPU hours of a workflow configuration (YAML)")
     k.add_argument("config", help="workflow configuration, e.g. config/paper.yaml")
     k.add_argument("--cores", type=int, default=2, help="cores of the machine (default 2)")
-    a = sub.add_parser(
-        "archive",
-        help="keep the reduced tables of a workflow's finished runs in the run archive",
-    )
-    a.add_argument("results", nargs="?", help="a workflow's results/ directory")
-    a.add_argument("--to", default="archive", help="the archive directory (default: archive)")
-    a.add_argument("--scene", help="only this scene's runs")
-    a.add_argument("--list", action="store_true", help="list the archive instead")
-    a.add_argument(
-        "--replace",
-        action="store_true",
-        help="overwrite archived runs of the same name but another configuration",
-    )
+    from .runs.archive_cli import add_parser as _archive_parser
+
+    _archive_parser(sub)
     return ap
-
-
-def _archive(args) -> int:
-    from .runs.archive import ArchiveError, archive_run, archive_summary, finished_runs
-
-    if args.list:
-        for row in archive_summary(args.to):
-            cpu = "-" if row["cpu_seconds"] is None else f"{row['cpu_seconds']:.0f} CPU s"
-            print(f"{row['run']}  {row['status']}  {cpu}  {row['git_revision']}  {row['tables']}")
-        return 0
-    if args.results is None:
-        print(
-            "fsd: archive: name a workflow's results/ directory (or pass --list)", file=sys.stderr
-        )
-        return 2
-    names = finished_runs(args.results, args.scene)
-    if not names:
-        print(f"fsd: no finished, reduced runs in {args.results}", file=sys.stderr)
-        return 2
-    failed = 0
-    for name in names:
-        try:
-            print(archive_run(args.results, name, args.to, replace=args.replace))
-        except ArchiveError as err:
-            print(f"fsd: {err}", file=sys.stderr)
-            failed += 1
-    return 2 if failed else 0
 
 
 # -- fsd export: a trajectory as a GSD file (fsd.runs.export) -------------------
@@ -121,6 +84,8 @@ def main(argv=None) -> int:
     if args.command == "export":
         return _export(args)
     if args.command == "archive":
+        from .runs.archive_cli import main as _archive
+
         return _archive(args)
     from .runs.config import ConfigError, dump_config, load_config
     from .runs.driver import EXIT_STOPPED, CheckpointError, RunError, RunStopped, run
@@ -131,14 +96,12 @@ def main(argv=None) -> int:
 
         try:
             cfg = load_workflow_config(args.config)
-            archived, measured = {}, {}
+            archived, measured, stale = {}, {}, []
             if cfg.archive:  # relative to the working directory, like snakemake's
-                from .runs.archive import archived_cpu_seconds, archived_runs
-                from .workflow_config import expand_runs
+                from .runs.archive import config_archive_state
 
-                archived = archived_runs(expand_runs(cfg), cfg.archive)
-                measured = archived_cpu_seconds(cfg.archive, archived)
-            print(cost_report(cfg, cores=args.cores, archived=archived, measured=measured))
+                archived, measured, stale = config_archive_state(cfg, cfg.archive)
+            print(cost_report(cfg, args.cores, archived=archived, measured=measured, stale=stale))
         except WorkflowConfigError as err:
             print(f"fsd: {err}", file=sys.stderr)
             return 2

@@ -269,10 +269,12 @@ def config_cost(cfg, table=None, archived=(), measured=None) -> pd.DataFrame:
     return out
 
 
-def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None) -> str:
+def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None, stale=()) -> str:
     """The text ``snakemake cost`` prints: per scene and in total, and the time on ``cores``;
-    with ``archived`` (run names the run archive holds), what is left to run, and with
-    ``measured`` (their CPU seconds), how the estimate compares with what they took."""
+    with ``archived`` (run names the run archive holds), what is left to run, with
+    ``measured`` (their CPU seconds), how the estimate compares with what they took,
+    and with ``stale`` (runs archived as configured but under another model revision,
+    fsd.model.revision), how many they are and what running them again costs."""
     df = config_cost(cfg, table, archived, measured)
     lines = [
         "expected cost (fsd/data/cost/cost_table.csv; one thread per run, CPU time)",
@@ -306,6 +308,16 @@ def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None) -> 
             f"{done:.2f} CPU hours; left to run: {total - done:.2f} CPU hours"
         )
         total -= done
+    if stale:
+        from .model.revision import MODEL_REVISION
+
+        st = config_cost(cfg, table, archived=stale)
+        lines.append(
+            f"stale in the run archive (made under another model revision than "
+            f"{MODEL_REVISION}, run again): {len(stale)} runs, "
+            f"{float(st['archived_cpu_h'].sum()):.2f} CPU hours of the left to run "
+            "(archive_stale=keep restores them instead)"
+        )
     if len(df) and df["measured_estimate_h"].sum():
         m, e = float(df["measured_cpu_h"].sum()), float(df["measured_estimate_h"].sum())
         lines.append(
@@ -325,9 +337,9 @@ def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None) -> 
     return "\n".join(lines)
 
 
-def print_cost_report(cfg, cores: int = 2, log=None, archived=(), measured=None) -> str:
+def print_cost_report(cfg, cores: int = 2, log=None, archived=(), measured=None, stale=()) -> str:
     """Print :func:`cost_report` (and write it to ``log``); the ``snakemake cost`` rule."""
-    text = cost_report(cfg, cores=cores, archived=archived, measured=measured)
+    text = cost_report(cfg, cores=cores, archived=archived, measured=measured, stale=stale)
     print(text)
     if log is not None:
         with open(log, "w") as fh:

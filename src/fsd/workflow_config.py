@@ -354,6 +354,12 @@ class WorkflowConfig(_Strict):
         description="use only the runs the archive holds (the verdicts so far of a "
         "configuration made part by part); figures that read trajectories are refused",
     )
+    archive_stale: Literal["rerun", "keep"] = Field(
+        "rerun",
+        description="archived runs made under another model revision "
+        "(fsd.model.revision): 'rerun' runs them again, 'keep' restores them and the "
+        "claims table marks the verdicts that rest on them (column stale_runs)",
+    )
 
     def d0_scenes(self) -> list[str]:
         """The scenes whose rest runs give the D0 table; empty: the packaged table."""

@@ -8,7 +8,7 @@ import fsd
 from fsd.analysis.figures import module_file
 from fsd.analysis.steady import STEADY_RULE
 from fsd.cost import print_cost_report, runtime_minutes
-from fsd.runs.archive import archived_runs
+from fsd.runs.archive import REASONS, plan_archive, plan_summary
 from fsd.workflow_config import (
     CURVES,
     FIGURES,
@@ -37,10 +37,20 @@ RUNS = expand_runs(CFG)  # "scene/point" -> (Run, run configuration)
 PYTHON = sys.executable
 VERSION = fsd.__version__
 
-# The run archive (fsd.runs.archive): scene/point -> the tables it holds for the
-# run as configured now (none when absent or configured otherwise).
+# The run archive (fsd.runs.archive): what it does with each run (PLAN: restore,
+# or why not: new, changed configuration, stale model revision, failed sha256),
+# and scene/point -> the tables it restores (ARCHIVED).  The plan is printed
+# before any job starts.
 ARCHIVE = Path(workflow.basedir, CFG.archive) if CFG.archive else None
-ARCHIVED = archived_runs(RUNS, ARCHIVE) if ARCHIVE is not None else {}
+PLAN = (
+    plan_archive(RUNS, ARCHIVE, keep_stale=CFG.archive_stale == "keep")
+    if ARCHIVE is not None
+    else {}
+)
+ARCHIVED = {name: list(e.tables) for name, e in PLAN.items() if e.restorable}
+STALE_KEPT = sorted(name for name, e in PLAN.items() if e.kept)  # archive_stale: keep
+if PLAN and workflow.is_main_process:
+    print(plan_summary(PLAN, archived_only=CFG.archived_only), file=sys.stderr)
 
 
 wildcard_constraints:
@@ -86,8 +96,23 @@ def figure_runs(fig):
                 f"\narchived_only: {fig} reads trajectories, which the run archive does "
                 "not keep; leave it out of `figures`"
             )
-        kinds = {k: [n for n in v if n in ARCHIVED] for k, v in kinds.items()}
+        kinds = {k: [n for n in v if restorable(n, k)] for k, v in kinds.items()}
     return kinds
+
+
+#: the tables of each table kind of figure_inputs (the reduction rule that writes them)
+KIND_TABLES = {
+    "scalars": ("scalars", "samples", "frames"),
+    "samples": ("scalars", "samples", "frames"),
+    "frames": ("scalars", "samples", "frames"),
+    **{c: CURVES for c in CURVES},
+    "d0": ("d0", "d0_curves"),
+}
+
+
+def restorable(name, kind):
+    """Whether the archive restores every table the reduction of `kind` writes for `name`."""
+    return set(KIND_TABLES.get(kind, (kind,))) <= set(ARCHIVED.get(name, ()))
 
 
 def _figure_runs():
@@ -101,7 +126,7 @@ def _figure_runs():
 FIGURE_RUNS = _figure_runs()  # every run some figure reads
 D0_RUNS = CFG.d0_runs()  # the long rest runs behind the D0 table (fsd.analysis.d0)
 if CFG.archived_only:
-    D0_RUNS = [name for name in D0_RUNS if name in ARCHIVED]
+    D0_RUNS = [name for name in D0_RUNS if restorable(name, "d0")]
 
 
 def d0_table_path(fig):
@@ -124,6 +149,14 @@ def run_source(wildcards, tables):
     name = f"{wildcards.scene}/{wildcards.point}"
     if set(tables) <= set(ARCHIVED.get(name, ())):
         return {"archived": [str(ARCHIVE / name / f"{t}.csv.gz") for t in tables]}
+    if CFG.archived_only:  # never simulated: say what the archive cannot restore
+        e = PLAN.get(name)
+        why = REASONS[e.state] if e is not None and not e.restorable else "tables missing"
+        raise ValueError(
+            f"\narchived_only: the run archive cannot restore {', '.join(tables)} of "
+            f"{name} ({why}{': ' + e.detail if e is not None and e.detail else ''}); "
+            "nothing is simulated with archived_only"
+        )
     return {"trajectory": f"results/runs/{name}.nc"}
 
 

@@ -7,8 +7,9 @@
 
 rule cost:
     """Print the expected CPU hours of every scene of the configuration and in total,
-    and what is left once the runs in the run archive are taken from there (also
-    written to the log)."""
+    and what is left once the runs in the run archive are taken from there, and
+    how many archived runs are stale (another model revision) and what rerunning
+    them costs (also written to the log)."""
     log:
         "results/logs/cost.log",
     localrule: True
@@ -17,5 +18,10 @@ rule cost:
 
         measured = archived_cpu_seconds(ARCHIVE, ARCHIVED) if ARCHIVED else {}
         print_cost_report(
-            CFG, cores=workflow.cores or 1, log=log[0], archived=ARCHIVED, measured=measured
+            CFG,
+            cores=workflow.cores or 1,
+            log=log[0],
+            archived=ARCHIVED,
+            measured=measured,
+            stale=[name for name, e in PLAN.items() if e.state == "stale" and not e.kept],
         )

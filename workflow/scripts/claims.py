@@ -2,6 +2,7 @@
 
 from fsd.analysis.claims import run_claims
 from fsd.analysis.figures.data import log_to
+from fsd.runs.archive import mark_stale_claims
 from fsd.workflow_config import load_workflow_config
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
@@ -21,3 +22,6 @@ with log_to(sm.log[0]):
         sm.output.md,
     )
     print(df["verdict"].value_counts().to_string())
+    if sm.params.stale:  # archive_stale: keep (fsd.runs.archive.mark_stale_claims)
+        n = mark_stale_claims(sm.output.csv, sm.output.md, dict(sm.params.stale))
+        print(f"{n} verdicts rest on archived runs of another model revision")

@@ -1,11 +1,15 @@
 """Thin wrapper: D0 of one long rest run (fsd.analysis.figures.data.reduce_run_d0)."""
 
 from fsd.analysis.figures.data import log_to, reduce_run_d0
-from fsd.runs.archive import restore_tables
+from fsd.runs.archive import ArchiveError, restore_tables
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with log_to(sm.log[0]):
     if "archived" in sm.input.keys():  # the run archive holds them (fsd.runs.archive)
-        print("\n".join(map(str, restore_tables(sm.input.archived, list(sm.output)))))
+        try:
+            print("\n".join(map(str, restore_tables(sm.input.archived, list(sm.output)))))
+        except ArchiveError as err:  # a table that fails its sha256, named in one line
+            print(f"fsd: {err}")  # in the log, and on the console:
+            raise SystemExit(f"fsd: {err}") from None
     else:
         reduce_run_d0(sm.input.trajectory, sm.output.row, sm.output.curves, groups=sm.params.groups)

@@ -10,16 +10,22 @@ and a provenance record of the trajectory they came from::
     archive/<scene>/<point>/config.yaml       the run configuration (its text)
     archive/<scene>/<point>/<table>.csv.gz    scalars, samples, frames, curves, d0 ...
     archive/<scene>/<point>/provenance.json   trajectory sha256, status, fsd revision,
+                                              model revision, each table's sha256,
                                               wall and CPU time, date archived
 
 The workflow takes a table from the archive instead of reducing a trajectory
 when the archived configuration is the text the workflow would write for that
-run (so a changed parameter, seed or default runs again), and that table is in
-the archive; the figures that read trajectories (``fig_snaps``) still run their
-runs.  ``use_archive: false`` in a workflow configuration turns it off.
+run (so a changed parameter, seed or default runs again), the entry was made
+under the current model revision (:data:`fsd.model.revision.MODEL_REVISION`;
+``archive_stale: keep`` restores the others too, marked), its tables match
+the sha256 of its provenance, and that table is in the archive; the figures
+that read trajectories (``fig_snaps``) still run their runs.  ``archive: null``
+in a workflow configuration turns it off.  :func:`plan_archive` says of each
+run of a configuration what the archive does with it (:class:`Entry`).
 
 ``python -m fsd archive RESULTS [--to archive] [--scene S]`` adds the finished,
-reduced runs of a workflow directory's ``results/``.
+reduced runs of a workflow directory's ``results/``; ``--list`` and ``--verify``
+read the archive, ``--canary K`` runs archived runs again (:mod:`fsd.runs.canary`).
 """
 
 from __future__ import annotations
@@ -29,9 +35,12 @@ import gzip
 import hashlib
 import json
 import shutil
+import zlib
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..analysis.steady import STEADY_RULE
+from ..model.revision import MODEL_REVISION
 from ..workflow_config import CURVES
 
 #: the per-run tables the archive keeps (rules reduce_run, reduce_curves, reduce_d0)
@@ -42,8 +51,13 @@ RUN_TABLES = ("scalars", "samples", "frames", *CURVES, "d0", "d0_curves")
 STEADY_TABLES = ("scalars",)
 
 
+#: the keys every provenance record has (:func:`read_provenance`)
+PROVENANCE_KEYS = ("run", "trajectory", "tables", "sha256", "model_revision")
+
+
 class ArchiveError(ValueError):
-    """A run that cannot be archived (not finished, not reduced, no configuration)."""
+    """A run that cannot be archived (not finished, not reduced, no configuration), or an
+    archived table or record that cannot be used (the message names the file)."""
 
 
 def _sha256(path: Path) -> str:
@@ -92,15 +106,28 @@ def _trajectory_record(path: Path) -> dict:
         "frames": frames,
         "samples": samples,
         "t_last_sample": t_last,
+        "model_revision": _revision(attrs.get("model_revision")),
     }
 
 
-def archive_run(results, name: str, dest, *, replace: bool = False) -> Path:
+def _revision(value) -> int | None:
+    try:
+        return None if value is None else int(value)
+    except (TypeError, ValueError):
+        return None
+
+
+def archive_run(
+    results, name: str, dest, *, replace: bool = False, model_revision: int | None = None
+) -> Path:
     """Archive run ``name`` (``<scene>/<point>``) of a workflow's ``results`` directory.
 
     The run must be finished (its trajectory complete or failed, no ``.parts``
     directory left) and reduced (``scalars.csv`` or ``d0.csv``); every table of
-    :data:`RUN_TABLES` it has is kept.  An earlier archive of the same
+    :data:`RUN_TABLES` it has is kept, with its sha256 in the provenance.  The
+    entry's model revision is the one its trajectory records (attribute
+    ``model_revision``); ``model_revision`` gives it for a trajectory written
+    before trajectories recorded one.  An earlier archive of the same
     configuration is updated; one of another configuration under the same name
     is kept (ArchiveError) unless ``replace``.  Returns the run's archive directory.
     """
@@ -118,6 +145,18 @@ def archive_run(results, name: str, dest, *, replace: bool = False) -> Path:
     if not {"scalars", "d0"} & set(present):
         raise ArchiveError(f"{name}: not reduced (no scalars.csv or d0.csv in {tables})")
     record = _trajectory_record(traj)
+    revision = record.pop("model_revision")
+    if revision is None:
+        revision = model_revision
+    elif model_revision is not None and model_revision != revision:
+        raise ArchiveError(
+            f"{name}: the trajectory records model revision {revision}, not {model_revision}"
+        )
+    if revision is None:
+        raise ArchiveError(
+            f"{name}: the trajectory {traj} records no model revision; pass "
+            "--model-revision N if you know the physics it was made with"
+        )
     if record["status"] not in ("complete", "failed"):
         raise ArchiveError(f"{name}: trajectory status {record['status']!r}")
     if traj.stat().st_mtime > min((tables / f"{t}.csv").stat().st_mtime for t in present):
@@ -142,6 +181,8 @@ def archive_run(results, name: str, dest, *, replace: bool = False) -> Path:
         "wall_seconds": _job_seconds(results, name, "s"),
         "cpu_seconds": _job_seconds(results, name, "cpu_time"),
         "tables": present,
+        "sha256": {t: _sha256(out / f"{t}.csv.gz") for t in present},
+        "model_revision": int(revision),
         "steady_rule": STEADY_RULE,
     }
     (out / "provenance.json").write_text(json.dumps(prov, indent=1, sort_keys=True) + "\n")
@@ -165,43 +206,169 @@ def finished_runs(results, scene: str | None = None) -> list[str]:
     return names
 
 
-def archived_tables(archive, name: str, config_text: str) -> list[str]:
-    """The tables the archive holds for run ``name`` when its configuration is
-    ``config_text``; empty when the run is not archived or was run with another
-    configuration (then it must run again).  Without :data:`STEADY_TABLES` when
-    the entry was archived under another steady-state rule (entries without
-    the record are of rule 1)."""
+# -- reading the archive: provenance, checksums, what each run gets ----------------
+
+
+def read_provenance(entry) -> dict:
+    """The provenance record of an archived run's directory ``entry``; ArchiveError,
+    one line naming the file, when it is missing, not JSON or lacks a key of
+    :data:`PROVENANCE_KEYS`."""
+    path = Path(entry) / "provenance.json"
+    try:
+        prov = json.loads(path.read_text())
+    except OSError as err:
+        raise ArchiveError(f"{path}: cannot be read ({err.strerror or err})") from None
+    except ValueError as err:
+        raise ArchiveError(f"{path}: not valid JSON ({err})") from None
+    if not isinstance(prov, dict):
+        raise ArchiveError(f"{path}: not a provenance record (a JSON object)")
+    missing = [k for k in PROVENANCE_KEYS if k not in prov]
+    if missing:
+        raise ArchiveError(f"{path}: no {', '.join(missing)} in the provenance record")
+    if not isinstance(prov["sha256"], dict) or not isinstance(prov["tables"], list):
+        raise ArchiveError(f"{path}: sha256 or tables of the wrong type")
+    return prov
+
+
+def check_table(path, prov: dict) -> None:
+    """Refuse (ArchiveError, naming the file) an archived table ``path``
+    (``<entry>/<table>.csv.gz``) whose sha256 is not the one its provenance records."""
+    path = Path(path)
+    table = path.name.removesuffix(".csv.gz")
+    want = prov["sha256"].get(table)
+    if not isinstance(want, str) or len(want) != 64:
+        raise ArchiveError(f"{path}: its provenance records no sha256 for table {table!r}")
+    try:
+        got = _sha256(path)
+    except OSError as err:
+        raise ArchiveError(f"{path}: cannot be read ({err.strerror or err})") from None
+    if got != want:
+        raise ArchiveError(
+            f"{path}: sha256 {got[:12]}... is not the {want[:12]}... its provenance records "
+            "(edited or damaged; restore it from git or archive the run again)"
+        )
+
+
+#: why a run of a configuration is not restored (:attr:`Entry.state`)
+REASONS = {
+    "new": "not archived",
+    "changed": "archived with another configuration",
+    "stale": "archived under another model revision",
+    "checksum": "a table fails its sha256",
+    "invalid": "its provenance cannot be read",
+}
+
+
+@dataclass(frozen=True)
+class Entry:
+    """What the archive does with one run of a configuration.
+
+    ``state``: ``restore`` (``tables`` restorable), or why not (:data:`REASONS`);
+    a ``stale`` entry kept by ``archive_stale: keep`` has ``kept`` and its tables.
+    ``detail``: one line naming the file for ``checksum`` and ``invalid``."""
+
+    name: str
+    state: str
+    tables: tuple[str, ...] = ()
+    revision: int | None = None
+    detail: str = ""
+    kept: bool = False
+
+    @property
+    def restorable(self) -> bool:
+        return bool(self.tables)
+
+
+def entry_state(
+    archive, name: str, config_text: str, *, keep_stale: bool = False, revision=None
+) -> Entry:
+    """:class:`Entry` of run ``name`` configured as ``config_text``: restored when the
+    archived configuration is that text, the entry's model revision is ``revision``
+    (default :data:`MODEL_REVISION`; another one only with ``keep_stale``), and every
+    archived table matches its sha256.  Without :data:`STEADY_TABLES` when the entry
+    was judged by another steady-state rule (entries without the record: rule 1)."""
+    revision = MODEL_REVISION if revision is None else revision
     d = Path(archive) / name
     try:
-        if (d / "config.yaml").read_text() != config_text:
-            return []
+        archived_text = (d / "config.yaml").read_text()
     except OSError:
-        return []
-    tables = [t for t in RUN_TABLES if (d / f"{t}.csv.gz").exists()]
+        return Entry(name, "new")
+    if archived_text != config_text:
+        return Entry(name, "changed")
     try:
-        rule = json.loads((d / "provenance.json").read_text()).get("steady_rule", 1)
-    except (OSError, ValueError):
-        rule = 1
-    if rule != STEADY_RULE:
+        prov = read_provenance(d)
+    except ArchiveError as err:
+        return Entry(name, "invalid", detail=str(err))
+    rev = _revision(prov["model_revision"])
+    stale = rev != revision
+    if stale and not keep_stale:
+        return Entry(name, "stale", revision=rev)
+    tables = [t for t in prov["tables"] if t in RUN_TABLES]
+    for t in tables:
+        try:
+            check_table(d / f"{t}.csv.gz", prov)
+        except ArchiveError as err:
+            return Entry(name, "checksum", revision=rev, detail=str(err))
+    if prov.get("steady_rule", 1) != STEADY_RULE:
         tables = [t for t in tables if t not in STEADY_TABLES]
-    return tables
+    return Entry(name, "stale" if stale else "restore", tuple(tables), rev, kept=stale)
 
 
-def archived_runs(runs: dict, archive) -> dict[str, list[str]]:
-    """``{name: tables}`` of the runs of ``runs`` (``expand_runs``: name -> (Run, run
-    configuration)) that the archive holds as configured now (:func:`archived_tables`)."""
+def archived_tables(archive, name: str, config_text: str, *, keep_stale: bool = False) -> list:
+    """The tables the archive restores for run ``name`` when its configuration is
+    ``config_text`` (:func:`entry_state`); empty when it must run again."""
+    return list(entry_state(archive, name, config_text, keep_stale=keep_stale).tables)
+
+
+def plan_archive(runs: dict, archive, *, keep_stale: bool = False) -> dict[str, Entry]:
+    """``{name: Entry}`` of every run of ``runs`` (``expand_runs``: name -> (Run, run
+    configuration)): what the archive ``archive`` does with it."""
     from ..workflow_config import run_config_text
 
     archive = Path(archive)
     if not archive.is_dir():
-        return {}
-    out = {}
-    for name, (_, rc) in runs.items():
-        if (archive / name).is_dir() and (
-            tables := archived_tables(archive, name, run_config_text(rc))
-        ):
-            out[name] = tables
-    return out
+        return {name: Entry(name, "new") for name in runs}
+    return {
+        name: entry_state(archive, name, run_config_text(rc), keep_stale=keep_stale)
+        for name, (_, rc) in runs.items()
+    }
+
+
+def archived_runs(runs: dict, archive, *, keep_stale: bool = False) -> dict[str, list[str]]:
+    """``{name: tables}`` of the runs of ``runs`` that the archive restores (:func:`plan_archive`)."""
+    plan = plan_archive(runs, archive, keep_stale=keep_stale)
+    return {name: list(e.tables) for name, e in plan.items() if e.restorable}
+
+
+def plan_summary(plan: dict[str, Entry], *, archived_only: bool = False) -> str:
+    """What a configuration takes from the archive, before any job starts: how many
+    runs it restores and how many it simulates, and why (one line each for a table
+    that fails its sha256 and an unreadable provenance, naming the file)."""
+    counts: dict[str, int] = {}
+    for e in plan.values():
+        key = "restore" if e.restorable else e.state
+        counts[key] = counts.get(key, 0) + 1
+    kept = sum(e.kept for e in plan.values())
+    why = [
+        f"{counts[s]} {REASONS[s]}"
+        + (f" (model revision {MODEL_REVISION} now)" if s == "stale" else "")
+        for s in REASONS
+        if counts.get(s)
+    ]
+    n_sim = sum(counts.get(s, 0) for s in REASONS)
+    verb = "cannot restore (archived_only: not simulated)" if archived_only else "simulates"
+    head = f"run archive: restores {counts.get('restore', 0)} of {len(plan)} runs"
+    if kept:
+        head += f" ({kept} of another model revision, kept by archive_stale=keep)"
+    lines = [head + (f"; {verb} {n_sim}: " + ", ".join(why) if n_sim else "")]
+    lines += [f"run archive: {e.detail}" for e in plan.values() if e.detail]
+    if archived_only:
+        lines += [
+            f"run archive: cannot restore {e.name} ({REASONS[e.state]})"
+            for e in plan.values()
+            if not e.restorable and e.state != "new"
+        ]
+    return "\n".join(lines)
 
 
 def archived_cpu_seconds(archive, names) -> dict[str, float]:
@@ -210,7 +377,7 @@ def archived_cpu_seconds(archive, names) -> dict[str, float]:
     for name in names:
         try:
             cpu = json.loads((Path(archive) / name / "provenance.json").read_text())["cpu_seconds"]
-        except (OSError, KeyError, ValueError):
+        except (OSError, KeyError, ValueError, TypeError):
             continue
         if cpu is not None:
             out[name] = float(cpu)
@@ -218,12 +385,19 @@ def archived_cpu_seconds(archive, names) -> dict[str, float]:
 
 
 def restore_table(archived, out) -> Path:
-    """Write an archived table (``.csv.gz``) as the workflow's ``.csv``."""
-    out = Path(out)
+    """Write an archived table (``.csv.gz``) as the workflow's ``.csv``, after checking
+    its sha256 against its provenance (ArchiveError naming the file; nothing is
+    left at ``out`` or beside it)."""
+    archived, out = Path(archived), Path(out)
+    check_table(archived, read_provenance(archived.parent))
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp")
-    with gzip.open(archived, "rb") as fin, open(tmp, "wb") as fout:
-        shutil.copyfileobj(fin, fout)
+    try:
+        with gzip.open(archived, "rb") as fin, open(tmp, "wb") as fout:
+            shutil.copyfileobj(fin, fout)
+    except (OSError, EOFError, zlib.error) as err:
+        tmp.unlink(missing_ok=True)
+        raise ArchiveError(f"{archived}: not a whole gzip file ({err})") from None
     tmp.replace(out)
     return out
 
@@ -241,19 +415,134 @@ def restore_tables(archived, outputs) -> list[Path]:
     return done
 
 
-def archive_summary(archive) -> list[dict]:
-    """One row per archived run: name, status, wall seconds, tables (for ``fsd archive --list``)."""
+def archive_summary(archive, errors: list | None = None) -> list[dict]:
+    """One row per archived run: name, status, wall seconds, model revision, tables
+    (for ``fsd archive --list``).  An entry whose provenance cannot be read is left
+    out, its one-line error appended to ``errors`` (raised when ``errors`` is None)."""
     rows = []
     for prov in sorted(Path(archive).glob("*/*/provenance.json")):
-        p = json.loads(prov.read_text())
+        try:
+            p = read_provenance(prov.parent)
+        except ArchiveError:
+            if errors is None:
+                raise
+            errors.append(str(read_error(prov.parent)))
+            continue
         rows.append(
             {
                 "run": p["run"],
                 "status": p["trajectory"]["status"],
-                "wall_seconds": p["wall_seconds"],
+                "wall_seconds": p.get("wall_seconds"),
                 "cpu_seconds": p.get("cpu_seconds"),
-                "git_revision": p["trajectory"]["git_revision"],
+                "git_revision": p["trajectory"].get("git_revision", ""),
+                "model_revision": _revision(p["model_revision"]),
                 "tables": ",".join(p["tables"]),
             }
         )
     return rows
+
+
+def read_error(entry) -> ArchiveError | None:
+    """The ArchiveError :func:`read_provenance` raises for ``entry``, or None."""
+    try:
+        read_provenance(entry)
+    except ArchiveError as err:
+        return err
+    return None
+
+
+def stale_summary(rows: list[dict], revision: int | None = None) -> str:
+    """The line of ``fsd archive --list`` on the archived runs of another model revision
+    and what rerunning them costs (their recorded CPU time)."""
+    revision = MODEL_REVISION if revision is None else revision
+    stale = [r for r in rows if r["model_revision"] != revision]
+    cpu = sum(r["cpu_seconds"] or 0.0 for r in stale) / 3600.0
+    unknown = sum(r["cpu_seconds"] is None for r in stale)
+    line = (
+        f"{len(rows)} archived runs; model revision {revision}: {len(rows) - len(stale)} "
+        f"current, {len(stale)} stale"
+    )
+    if stale:
+        line += f" (rerunning them: {cpu:.2f} CPU hours by their recorded CPU time"
+        line += f", {unknown} without one)" if unknown else ")"
+    return line
+
+
+def verify_archive(archive) -> list[str]:
+    """Every problem of the archive, one line each naming the file: a provenance that
+    cannot be read, a table missing or failing its sha256 or not a whole gzip file,
+    a configuration missing, a ``.tmp`` file left by an interrupted write."""
+    archive = Path(archive)
+    problems = [f"{p}: a partial file left by an interrupted write" for p in archive.rglob("*.tmp")]
+    for entry in sorted({p.parent for p in archive.glob("*/*/*") if p.parent.is_dir()}):
+        if not (entry / "config.yaml").exists():
+            problems.append(f"{entry / 'config.yaml'}: missing")
+        try:
+            prov = read_provenance(entry)
+        except ArchiveError as err:
+            problems.append(str(err))
+            continue
+        for t in prov["tables"]:
+            path = entry / f"{t}.csv.gz"
+            try:
+                check_table(path, prov)
+                with gzip.open(path, "rb") as fh:
+                    while fh.read(1 << 20):
+                        pass
+            except ArchiveError as err:
+                problems.append(str(err))
+            except (OSError, EOFError, zlib.error) as err:
+                problems.append(f"{path}: not a whole gzip file ({err})")
+    return problems
+
+
+def record_checksums(entry, model_revision: int) -> bool:
+    """Add the sha256 of every table and ``model_revision`` to an entry's provenance
+    when it has none (entries archived before they were recorded; the tables as they
+    are now).  Returns whether the record changed."""
+    path = Path(entry) / "provenance.json"
+    prov = json.loads(path.read_text())
+    new = dict(prov)
+    new.setdefault("model_revision", int(model_revision))
+    new.setdefault("sha256", {t: _sha256(Path(entry) / f"{t}.csv.gz") for t in prov["tables"]})
+    if new == prov:
+        return False
+    path.write_text(json.dumps(new, indent=1, sort_keys=True) + "\n")
+    return True
+
+
+def config_archive_state(cfg, archive, *, keep_stale: bool | None = None):
+    """(archived, measured, stale) of a workflow configuration for ``fsd cost``:
+    ``{name: tables}`` restored, their recorded CPU seconds, and the names of the
+    runs archived as configured but under another model revision (run again)."""
+    from ..workflow_config import expand_runs
+
+    keep = cfg.archive_stale == "keep" if keep_stale is None else keep_stale
+    plan = plan_archive(expand_runs(cfg), archive, keep_stale=keep)
+    archived = {n: list(e.tables) for n, e in plan.items() if e.restorable}
+    stale = sorted(n for n, e in plan.items() if e.state == "stale")
+    return archived, archived_cpu_seconds(archive, archived), stale
+
+
+# -- archive_stale: keep -- the claims that rest on stale runs ----------------------
+
+
+def mark_stale_claims(csv_path, md_path, stale_by_figure: dict[str, int]) -> int:
+    """With ``archive_stale: keep``: add the column ``stale_runs`` to the claims table
+    (the runs of another model revision among those of the claim's figure) and a note
+    under ``claims.md``.  Returns the number of claims marked."""
+    import pandas as pd
+
+    df = pd.read_csv(csv_path)
+    df["stale_runs"] = [int(stale_by_figure.get(f, 0)) for f in df["figure"]]
+    df.to_csv(csv_path, index=False)
+    marked = df[df["stale_runs"] > 0]
+    if len(marked):
+        ids = ", ".join(f"{r.id} ({r.stale_runs})" for r in marked.itertuples())
+        with open(md_path, "a") as fh:
+            fh.write(
+                f"\n**Stale runs.** {len(marked)} verdicts rest on archived runs of another "
+                f"model revision than {MODEL_REVISION} (kept by `archive_stale: keep`; "
+                f"the number of such runs in brackets): {ids}.\n"
+            )
+    return len(marked)

@@ -120,6 +120,7 @@ from ..model.reuse import (
     gain_along,
     trend_step,
 )
+from ..model.revision import MODEL_REVISION
 from ..model.saddle import one_blas_thread
 from ..model.solve import SolverError, check_model, rebuild_preconditioner, solve
 from ..operators.farfield import far_cutoff
@@ -1097,6 +1098,7 @@ class _Runner:
             box_L=[float(v) for v in self.sim.L],
             fsd_version=__version__,
             git_revision=git_revision(),
+            model_revision=MODEL_REVISION,  # fsd.model.revision: the run archive's key
             units=trajectory.UNITS,
             conventions=trajectory.CONVENTIONS,
             config=dump_config(cfg),
