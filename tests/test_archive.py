@@ -206,3 +206,172 @@ def test_archived_only_takes_the_runs_the_archive_holds_and_nothing_else(ran, tm
         'figures=["fig_phi_edi0", "fig_visc"]',
     )  # fmt: skip
     assert res.returncode == 0, res.stderr[-3000:]
+
+
+# -- the model revision, checksums, the plan, archived_only (issue 31) ----------------
+
+
+def _archived(ran, tmp_path, name="w"):
+    """A workflow directory whose archive holds the tiny run."""
+    (tmp_path / name).mkdir()
+    wf = _workflow(tmp_path, name)
+    assert fsd_main(["archive", str(ran / "results"), "--to", str(wf / "archive")]) == 0
+    return wf, wf / "archive" / RUN
+
+
+def _set_prov(entry, **changes):
+    prov = json.loads((entry / "provenance.json").read_text())
+    prov.update(changes)
+    (entry / "provenance.json").write_text(json.dumps(prov))
+
+
+def test_a_run_archived_under_another_model_revision_runs_again_unless_kept(ran, tmp_path, capsys):
+    from fsd.cost import cost_report
+    from fsd.model.revision import MODEL_REVISION
+    from fsd.runs.archive import entry_state
+
+    wf, entry = _archived(ran, tmp_path)
+    prov = json.loads((entry / "provenance.json").read_text())
+    assert prov["model_revision"] == MODEL_REVISION  # the trajectory's record of it
+    assert set(prov["sha256"]) == set(prov["tables"])
+    text = (wf / "archive" / RUN / "config.yaml").read_text()
+    assert entry_state(wf / "archive", RUN, text).state == "restore"
+    _set_prov(entry, model_revision=MODEL_REVISION + 1)
+    e = entry_state(wf / "archive", RUN, text)
+    assert (e.state, e.tables, e.revision) == ("stale", (), MODEL_REVISION + 1)
+    kept = entry_state(wf / "archive", RUN, text, keep_stale=True)
+    assert kept.kept and "scalars" in kept.tables
+    # the plan, before any job: one run, archived under another revision, simulated
+    res = run_snakemake(wf, "-n", *TARGETS, "--configfile", "config/tiny.yaml")
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert job_stats(res.stdout + res.stderr).get("simulate") == 1
+    assert (
+        "run archive: restores 0 of 1 runs; simulates 1: 1 archived under another model "
+        f"revision (model revision {MODEL_REVISION} now)"
+    ) in res.stderr
+    # ... what rerunning it costs
+    res = run_snakemake(wf, "cost", "--configfile", "config/tiny.yaml")
+    assert "stale in the run archive" in res.stdout and ": 1 runs," in res.stdout, res.stdout
+    assert fsd_main(["archive", "--list", "--to", str(wf / "archive")]) == 0
+    out = capsys.readouterr().out
+    assert f"1 archived runs; model revision {MODEL_REVISION}: 0 current, 1 stale" in out
+    assert f"model revision {MODEL_REVISION + 1}" in out
+    from fsd.workflow_config import load_workflow_config
+
+    cfg = load_workflow_config(wf / "config" / "tiny.yaml")
+    assert "stale in the run archive" not in cost_report(cfg)
+    assert "stale in the run archive" in cost_report(cfg, stale=[RUN])
+    # kept on purpose: restored, nothing simulated, and the claims marked
+    keep = ("--configfile", "config/tiny.yaml", "--config", "archive_stale=keep")
+    res = run_snakemake(wf, "-j1", *TARGETS, "results/claims/claims.csv", *keep)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "(1 of another model revision, kept by archive_stale=keep)" in res.stderr
+    assert "simulate" not in job_stats(res.stdout + res.stderr)
+    import pandas as pd
+
+    claims = pd.read_csv(wf / "results" / "claims" / "claims.csv")
+    marked = claims[claims["figure"] == "fig_eta_N"]
+    assert len(marked) and (marked["stale_runs"] == 1).all()
+    assert (claims.loc[claims["figure"] != "fig_eta_N", "stale_runs"] == 0).all()
+    assert (
+        "rest on archived runs of another model revision"
+        in (wf / "results" / "claims" / "claims.md").read_text()
+    )
+
+
+def _gz_text(path):
+    import gzip
+
+    return gzip.decompress(path.read_bytes()).decode()
+
+
+def _gz_write(path, text):
+    import gzip
+
+    path.write_bytes(gzip.compress(text.encode(), mtime=0))
+
+
+def test_a_damaged_archive_is_refused_in_one_line_naming_the_file(ran, tmp_path, capsys):
+    from fsd.runs.archive import entry_state, restore_table, verify_archive
+
+    wf, entry = _archived(ran, tmp_path)
+    arch = wf / "archive"
+    text = (entry / "config.yaml").read_text()
+    scalars = entry / "scalars.csv.gz"
+    good = scalars.read_bytes()
+    out = tmp_path / "r" / "scalars.csv"
+
+    def refused(match):
+        e = entry_state(arch, RUN, text)
+        assert e.state == "checksum" and not e.tables and str(scalars) in e.detail
+        with pytest.raises(ArchiveError, match=match) as err:
+            restore_tables([scalars], [out])
+        assert str(scalars) in str(err.value) and "\n" not in str(err.value)
+        assert not out.exists() and not out.with_name("scalars.csv.tmp").exists()
+        assert [p for p in verify_archive(arch) if str(scalars) in p]
+
+    # one number edited (the value of the first row)
+    lines = _gz_text(scalars).splitlines()
+    head, row = lines[0].split(","), lines[1].split(",")
+    k = head.index("value")
+    row[k] = repr(float(row[k]) * 1.001)
+    _gz_write(scalars, "\n".join([lines[0], ",".join(row), *lines[2:]]) + "\n")
+    refused("is not the")
+    # the same run planned by the workflow: simulated, the file named before any job
+    res = run_snakemake(wf, "-n", *TARGETS, "--configfile", "config/tiny.yaml")
+    assert job_stats(res.stdout + res.stderr).get("simulate") == 1
+    assert f"run archive: {scalars}: sha256" in res.stderr
+    assert "simulates 1: 1 a table fails its sha256" in res.stderr
+    scalars.write_bytes(good)
+    assert entry_state(arch, RUN, text).state == "restore" and verify_archive(arch) == []
+    # a zeroed sha256 in the provenance
+    prov = json.loads((entry / "provenance.json").read_text())
+    _set_prov(entry, sha256={**prov["sha256"], "scalars": "0" * 64})
+    refused("is not the")
+    # a truncated table (its provenance made to agree): no traceback, no .tmp left
+    scalars.write_bytes(good[: len(good) // 2])
+    _set_prov(entry, sha256={**prov["sha256"], "scalars": hashlib_sha256(scalars)})
+    with pytest.raises(ArchiveError, match="not a whole gzip file") as err:
+        restore_table(scalars, out)
+    assert str(scalars) in str(err.value)
+    assert not out.exists() and not out.with_name("scalars.csv.tmp").exists()
+    assert any("not a whole gzip file" in p for p in verify_archive(arch))
+    scalars.write_bytes(good)
+    _set_prov(entry, sha256=prov["sha256"])
+    # a .tmp left by an interrupted write is named by --verify
+    (entry / "samples.csv.gz.tmp").write_bytes(b"x")
+    assert fsd_main(["archive", "--verify", "--to", str(arch)]) == 1
+    assert "samples.csv.gz.tmp: a partial file" in capsys.readouterr().err
+    (entry / "samples.csv.gz.tmp").unlink()
+    assert fsd_main(["archive", "--verify", "--to", str(arch)]) == 0
+    assert "1 archived runs, 0 problems" in capsys.readouterr().out
+    # an invalid provenance.json: --list and --verify name it in one line
+    (entry / "provenance.json").write_text('{"run": ')
+    assert entry_state(arch, RUN, text).state == "invalid"
+    assert fsd_main(["archive", "--list", "--to", str(arch)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "provenance.json: not valid JSON" in err[0], err
+    assert fsd_main(["archive", "--verify", "--to", str(arch)]) == 1
+    assert "provenance.json: not valid JSON" in capsys.readouterr().err
+
+
+def hashlib_sha256(path):
+    import hashlib
+
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_archived_only_never_simulates_and_names_what_it_cannot_restore(ran, tmp_path):
+    wf, entry = _archived(ran, tmp_path)
+    (entry / "provenance.json").write_text("not json\n")
+    only = ("--configfile", "config/tiny.yaml", "--config", "archived_only=true")
+    res = run_snakemake(wf, "-n", *TARGETS, "results/claims/claims.csv", *only)
+    assert res.returncode == 0, res.stderr[-3000:]
+    stats = job_stats(res.stdout + res.stderr)
+    assert "simulate" not in stats and "reduce_run" not in stats, stats
+    assert f"run archive: cannot restore {RUN} (its provenance cannot be read)" in res.stderr
+    assert "provenance.json: not valid JSON" in res.stderr
+    # without archived_only the run is simulated, and the plan says why
+    res = run_snakemake(wf, "-n", *TARGETS, "--configfile", "config/tiny.yaml")
+    assert job_stats(res.stdout + res.stderr).get("simulate") == 1
+    assert "simulates 1: 1 its provenance cannot be read" in res.stderr
