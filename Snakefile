@@ -17,6 +17,7 @@ include: "workflow/rules/bench.smk"
 include: "workflow/rules/cost.smk"
 include: "workflow/rules/claims.smk"
 include: "workflow/rules/d0.smk"
+include: "workflow/rules/canary.smk"
 
 
 rule all:

@@ -321,6 +321,18 @@ class Bench(_Strict):
     quick: bool = Field(False, description="tiny sizes for the bench rules (a check, not data)")
 
 
+class Canary(_Strict):
+    """Settings of the target ``canary`` (workflow/rules/canary.smk, fsd.runs.canary):
+    archived runs of the configuration simulated again under the current code."""
+
+    runs: int = Field(1, ge=1, description="how many archived runs to simulate again")
+    scene: str | None = Field(None, description="choose them from this scene only")
+    seed: int = Field(0, ge=0, description="seed of the random choice")
+    run: list[str] = Field(
+        default_factory=list, description="these runs (scene/point) instead of a random choice"
+    )
+
+
 class WorkflowConfig(_Strict):
     """The whole workflow configuration."""
 
@@ -329,6 +341,7 @@ class WorkflowConfig(_Strict):
     figures: list[str] = Field(default_factory=lambda: list(PAPER_FIGURES))
     reduce: Reduce = Reduce()
     bench: Bench = Bench()
+    canary: Canary = Canary()
     d0_from: list[str] | Literal["packaged"] | None = Field(
         None,
         description="where the shakers' D0 (Pe) comes from: scenes whose rest runs of "
