@@ -1,6 +1,7 @@
 """Command line: ``python -m fsd run CONFIG.yaml [--out PATH] [--resume] [--max-wall 2h]``,
 ``python -m fsd export RUN.nc OUT.gsd``, ``python -m fsd cost WORKFLOW.yaml``,
-``python -m fsd archive RESULTS [--to archive]`` (fsd.runs.archive).
+``python -m fsd archive RESULTS [--to archive] | --list | --verify | --canary K``
+(fsd.runs.archive_cli).
 
 Exit status of ``run``: 0 complete; 2 bad input (configuration, existing
 output); 3 a physical failure (overlap, GMRES, NaN, adaptive step at its
