@@ -6,6 +6,8 @@ from __future__ import annotations
 import json
 import shutil
 
+import numpy as np
+import pandas as pd
 import pytest
 import yaml
 from workflow_helpers import copy_workflow, job_stats, run_snakemake
@@ -106,7 +108,19 @@ def test_only_finished_reduced_runs_are_archived(ran, tmp_path):
     assert finished_runs(results) == [RUN]
     text = (results / "configs" / f"{RUN}.yaml").read_text()
     out = archive_run(results, RUN, tmp_path / "arch")
-    first = {p.name: p.read_bytes() for p in out.glob("*.csv.gz")}
+    first = {p.name: p.read_bytes() for p in out.glob("*.csv.*")}
+    # the verdicts' table kept as reduced, the series compact (their parameter columns
+    # left out, floats to 7 digits): restored with the same columns and dtypes
+    assert sorted(first) == ["frames.csv.xz", "samples.csv.xz", "scalars.csv.gz"]
+    restored = restore_tables([out / "samples.csv.gz"], [tmp_path / "s" / "samples.csv"])[0]
+    a = pd.read_csv(results / "tables" / "runs" / RUN / "samples.csv")
+    b = pd.read_csv(restored)
+    assert list(a.columns) == list(b.columns) and (a.dtypes == b.dtypes).all()
+    num = a.select_dtypes("number").columns
+    assert np.allclose(b[num], a[num], rtol=5e-7, atol=0, equal_nan=True)
+    assert (b[num] != a[num]).any().any()  # rounded: not the reduction's own digits
+    text_cols = [c for c in a.columns if c not in num]
+    assert a[text_cols].fillna("").equals(b[text_cols].fillna(""))
     assert archived_tables(tmp_path / "arch", RUN, text) == ["scalars", "samples", "frames"]
     assert archived_tables(tmp_path / "arch", RUN, text + "# other\n") == []
     assert archived_tables(tmp_path / "arch", "size/other", text) == []
@@ -122,7 +136,7 @@ def test_only_finished_reduced_runs_are_archived(ran, tmp_path):
     assert archived_tables(tmp_path / "arch", RUN, text) == ["samples", "frames"]
     # archiving again writes the same bytes (no time in the gzip header)
     out = archive_run(results, RUN, tmp_path / "arch")
-    assert {p.name: p.read_bytes() for p in out.glob("*.csv.gz")} == first
+    assert {p.name: p.read_bytes() for p in out.glob("*.csv.*")} == first
     # the same name run with another configuration does not overwrite the archived one
     (results / "configs" / f"{RUN}.yaml").write_text(text + "# other\n")
     with pytest.raises(ArchiveError, match="another configuration"):
@@ -337,6 +351,16 @@ def test_a_damaged_archive_is_refused_in_one_line_naming_the_file(ran, tmp_path,
     assert not out.exists() and not out.with_name("scalars.csv.tmp").exists()
     assert any("not a whole gzip file" in p for p in verify_archive(arch))
     scalars.write_bytes(good)
+    _set_prov(entry, sha256=prov["sha256"])
+    # a compact table cut short (its provenance made to agree)
+    samples = entry / "samples.csv.xz"
+    whole = samples.read_bytes()
+    samples.write_bytes(whole[:100])
+    _set_prov(entry, sha256={**prov["sha256"], "samples": hashlib_sha256(samples)})
+    with pytest.raises(ArchiveError, match="not a whole xz file"):
+        restore_table(entry / "samples.csv.gz", out.with_name("samples.csv"))
+    assert not out.with_name("samples.csv.tmp").exists()
+    samples.write_bytes(whole)
     _set_prov(entry, sha256=prov["sha256"])
     # a .tmp left by an interrupted write is named by --verify
     (entry / "samples.csv.gz.tmp").write_bytes(b"x")

@@ -8,7 +8,7 @@ import fsd
 from fsd.analysis.figures import module_file
 from fsd.analysis.steady import STEADY_RULE
 from fsd.cost import print_cost_report, runtime_minutes
-from fsd.runs.archive import REASONS, plan_archive, plan_summary
+from fsd.runs.archive import REASONS, plan_archive, plan_summary, table_file
 from fsd.workflow_config import (
     CURVES,
     FIGURES,
@@ -148,7 +148,7 @@ def run_source(wildcards, tables):
     holds all of them ({"archived": [...]}), else its trajectory ({"trajectory": ...})."""
     name = f"{wildcards.scene}/{wildcards.point}"
     if set(tables) <= set(ARCHIVED.get(name, ())):
-        return {"archived": [str(ARCHIVE / name / f"{t}.csv.gz") for t in tables]}
+        return {"archived": [str(table_file(ARCHIVE / name, t)) for t in tables]}
     if CFG.archived_only:  # never simulated: say what the archive cannot restore
         e = PLAN.get(name)
         why = REASONS[e.state] if e is not None and not e.restorable else "tables missing"

@@ -8,7 +8,8 @@ The archive keeps those, gzip-compressed, beside the exact run configuration
 and a provenance record of the trajectory they came from::
 
     archive/<scene>/<point>/config.yaml       the run configuration (its text)
-    archive/<scene>/<point>/<table>.csv.gz    scalars, samples, frames, curves, d0 ...
+    archive/<scene>/<point>/<table>.csv.gz    scalars, d0: as the reduction wrote them
+    archive/<scene>/<point>/<table>.csv.xz    samples, frames, curves: compact (below)
     archive/<scene>/<point>/provenance.json   trajectory sha256, status, fsd revision,
                                               model revision, each table's sha256,
                                               wall and CPU time, date archived
@@ -30,10 +31,14 @@ read the archive, ``--canary K`` runs archived runs again (:mod:`fsd.runs.canary
 
 from __future__ import annotations
 
+import csv
 import datetime as _dt
 import gzip
 import hashlib
+import io
 import json
+import lzma
+import math
 import shutil
 import zlib
 from dataclasses import dataclass
@@ -51,6 +56,13 @@ RUN_TABLES = ("scalars", "samples", "frames", *CURVES, "d0", "d0_curves")
 STEADY_TABLES = ("scalars",)
 
 
+#: the tables kept exactly as the reduction wrote them (gzip): the steady means and
+#: errors every verdict reads.  The others (series and curves) are kept compact:
+#: :func:`compact_table`.
+EXACT_TABLES = ("scalars", "d0")
+#: significant digits of the compact tables' floats (5e-7 relative at most: far
+#: below any of their statistical errors)
+DIGITS = 7
 #: the keys every provenance record has (:func:`read_provenance`)
 PROVENANCE_KEYS = ("run", "trajectory", "tables", "sha256", "model_revision")
 
@@ -75,6 +87,65 @@ def _gzip_copy(src: Path, dst: Path) -> None:
         with gzip.GzipFile(filename="", mode="wb", fileobj=raw, mtime=0, compresslevel=9) as fout:
             shutil.copyfileobj(fin, fout)
     tmp.replace(dst)
+
+
+def _round(value: str) -> str:
+    """A CSV field with a float rounded to :data:`DIGITS` significant digits (others as they are)."""
+    if not any(c in value for c in ".eE") or value[-1:].isalpha():
+        return value  # integers, text, inf, nan
+    try:
+        x = float(value)
+    except ValueError:
+        return value
+    return repr(float(f"{x:.{DIGITS}g}")) if math.isfinite(x) else value
+
+
+def compact_table(src: Path, dst: Path) -> dict:
+    """Write the table ``src`` (CSV) to ``dst`` (``.csv.xz``) compactly: the columns
+    that hold one value in every row (the run's parameters and status) left out,
+    floats rounded to :data:`DIGITS` digits, xz-compressed (the same bytes each time).
+    Returns its layout (the columns in order and the values left out), which the
+    provenance keeps and :func:`restore_table` puts back."""
+    with open(src, newline="") as fh:
+        rows = list(csv.reader(fh))
+    header, body = rows[0], rows[1:]
+    const = {}
+    if len(body) >= 2:
+        const = {
+            c: body[0][i] for i, c in enumerate(header) if all(r[i] == body[0][i] for r in body)
+        }
+    keep = [i for i, c in enumerate(header) if c not in const]
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow([header[i] for i in keep])
+    w.writerows([_round(r[i]) for i in keep] for r in body)
+    tmp = dst.with_name(dst.name + ".tmp")
+    tmp.write_bytes(lzma.compress(buf.getvalue().encode(), preset=6))
+    tmp.replace(dst)
+    return {"columns": header, "constants": const}
+
+
+def _expand(path: Path, layout: dict) -> bytes:
+    """The CSV of a compact table (:func:`compact_table`) with its columns put back."""
+    rows = list(csv.reader(io.StringIO(lzma.decompress(path.read_bytes()).decode(), newline="")))
+    kept, const = rows[0], layout["constants"]
+    at = {c: i for i, c in enumerate(kept)}
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(layout["columns"])
+    w.writerows([const[c] if c in const else r[at[c]] for c in layout["columns"]] for r in rows[1:])
+    return buf.getvalue().encode()
+
+
+def table_file(entry, table: str) -> Path:
+    """The archived file of ``table`` in ``entry``: ``<table>.csv.xz`` (compact) if there,
+    else ``<table>.csv.gz``."""
+    xz = Path(entry) / f"{table}.csv.xz"
+    return xz if xz.exists() else Path(entry) / f"{table}.csv.gz"
+
+
+def _table_name(path) -> str:
+    return Path(path).name.removesuffix(".gz").removesuffix(".xz").removesuffix(".csv")
 
 
 def _job_seconds(results: Path, name: str, column: str) -> float | None:
@@ -169,11 +240,15 @@ def archive_run(
             "pass --replace to overwrite it"
         )
     out.mkdir(parents=True, exist_ok=True)
-    for old in out.glob("*.csv.gz"):
+    for old in [*out.glob("*.csv.gz"), *out.glob("*.csv.xz")]:
         old.unlink()
     shutil.copyfile(config, out / "config.yaml")
+    layout = {}
     for t in present:
-        _gzip_copy(tables / f"{t}.csv", out / f"{t}.csv.gz")
+        if t in EXACT_TABLES:
+            _gzip_copy(tables / f"{t}.csv", out / f"{t}.csv.gz")
+        else:
+            layout[t] = compact_table(tables / f"{t}.csv", out / f"{t}.csv.xz")
     prov = {
         "run": name,
         "archived": _dt.date.today().isoformat(),
@@ -181,7 +256,8 @@ def archive_run(
         "wall_seconds": _job_seconds(results, name, "s"),
         "cpu_seconds": _job_seconds(results, name, "cpu_time"),
         "tables": present,
-        "sha256": {t: _sha256(out / f"{t}.csv.gz") for t in present},
+        "sha256": {t: _sha256(table_file(out, t)) for t in present},
+        "layout": layout,
         "model_revision": int(revision),
         "steady_rule": STEADY_RULE,
     }
@@ -232,9 +308,10 @@ def read_provenance(entry) -> dict:
 
 def check_table(path, prov: dict) -> None:
     """Refuse (ArchiveError, naming the file) an archived table ``path``
-    (``<entry>/<table>.csv.gz``) whose sha256 is not the one its provenance records."""
+    (``<entry>/<table>.csv.gz`` or ``.csv.xz``) whose sha256 is not the one its
+    provenance records."""
     path = Path(path)
-    table = path.name.removesuffix(".csv.gz")
+    table = _table_name(path)
     want = prov["sha256"].get(table)
     if not isinstance(want, str) or len(want) != 64:
         raise ArchiveError(f"{path}: its provenance records no sha256 for table {table!r}")
@@ -306,7 +383,7 @@ def entry_state(
     tables = [t for t in prov["tables"] if t in RUN_TABLES]
     for t in tables:
         try:
-            check_table(d / f"{t}.csv.gz", prov)
+            check_table(table_file(d, t), prov)
         except ArchiveError as err:
             return Entry(name, "checksum", revision=rev, detail=str(err))
     if prov.get("steady_rule", 1) != STEADY_RULE:
@@ -384,20 +461,39 @@ def archived_cpu_seconds(archive, names) -> dict[str, float]:
     return out
 
 
+def _read_table(path: Path, prov: dict) -> bytes:
+    """The CSV bytes of an archived table file (ArchiveError naming it when damaged)."""
+    try:
+        if path.name.endswith(".xz"):
+            layout = prov.get("layout", {}).get(_table_name(path))
+            if layout is None:
+                raise ArchiveError(f"{path}: its provenance records no layout for it")
+            return _expand(path, layout)
+        return gzip.decompress(path.read_bytes())
+    except (OSError, EOFError, zlib.error, lzma.LZMAError) as err:
+        kind = "xz" if path.name.endswith(".xz") else "gzip"
+        raise ArchiveError(f"{path}: not a whole {kind} file ({err})") from None
+    except (ValueError, KeyError, IndexError) as err:
+        raise ArchiveError(f"{path}: does not fit its recorded layout ({err})") from None
+
+
 def restore_table(archived, out) -> Path:
-    """Write an archived table (``.csv.gz``) as the workflow's ``.csv``, after checking
-    its sha256 against its provenance (ArchiveError naming the file; nothing is
-    left at ``out`` or beside it)."""
+    """Write an archived table as the workflow's ``.csv`` (the columns the reduction
+    wrote), after checking its sha256 against its provenance (ArchiveError naming the
+    file; nothing is left at ``out`` or beside it).  ``archived``: the table's file, or
+    ``<entry>/<table>.csv.gz`` for whichever file the entry holds (:func:`table_file`)."""
     archived, out = Path(archived), Path(out)
-    check_table(archived, read_provenance(archived.parent))
+    archived = table_file(archived.parent, _table_name(archived))
+    prov = read_provenance(archived.parent)
+    check_table(archived, prov)
+    data = _read_table(archived, prov)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp")
     try:
-        with gzip.open(archived, "rb") as fin, open(tmp, "wb") as fout:
-            shutil.copyfileobj(fin, fout)
-    except (OSError, EOFError, zlib.error) as err:
+        tmp.write_bytes(data)
+    except OSError:
         tmp.unlink(missing_ok=True)
-        raise ArchiveError(f"{archived}: not a whole gzip file ({err})") from None
+        raise
     tmp.replace(out)
     return out
 
@@ -405,7 +501,7 @@ def restore_table(archived, out) -> Path:
 def restore_tables(archived, outputs) -> list[Path]:
     """Restore archived tables to the outputs of the same table name
     (``<dir>/scalars.csv.gz`` -> ``.../scalars.csv``); every output must have one."""
-    by_name = {Path(p).name.removesuffix(".csv.gz"): p for p in archived}
+    by_name = {_table_name(p): p for p in archived}
     done = []
     for out in outputs:
         stem = Path(out).name.removesuffix(".csv")
@@ -483,16 +579,12 @@ def verify_archive(archive) -> list[str]:
             problems.append(str(err))
             continue
         for t in prov["tables"]:
-            path = entry / f"{t}.csv.gz"
+            path = table_file(entry, t)
             try:
                 check_table(path, prov)
-                with gzip.open(path, "rb") as fh:
-                    while fh.read(1 << 20):
-                        pass
+                _read_table(path, prov)
             except ArchiveError as err:
                 problems.append(str(err))
-            except (OSError, EOFError, zlib.error) as err:
-                problems.append(f"{path}: not a whole gzip file ({err})")
     return problems
 
 
@@ -504,7 +596,7 @@ def record_checksums(entry, model_revision: int) -> bool:
     prov = json.loads(path.read_text())
     new = dict(prov)
     new.setdefault("model_revision", int(model_revision))
-    new.setdefault("sha256", {t: _sha256(Path(entry) / f"{t}.csv.gz") for t in prov["tables"]})
+    new.setdefault("sha256", {t: _sha256(table_file(entry, t)) for t in prov["tables"]})
     if new == prov:
         return False
     path.write_text(json.dumps(new, indent=1, sort_keys=True) + "\n")
@@ -546,3 +638,33 @@ def mark_stale_claims(csv_path, md_path, stale_by_figure: dict[str, int]) -> int
                 f"the number of such runs in brackets): {ids}.\n"
             )
     return len(marked)
+
+
+def compact_entry(entry) -> bool:
+    """Store an archived run's tables other than :data:`EXACT_TABLES` compactly
+    (``.csv.gz`` -> ``.csv.xz``, :func:`compact_table`), after checking them against
+    their sha256; the provenance gets their layout and new sha256.  Returns whether
+    anything changed."""
+    entry = Path(entry)
+    prov = read_provenance(entry)
+    layout = dict(prov.get("layout", {}))
+    sha = dict(prov["sha256"])
+    changed = False
+    for t in prov["tables"]:
+        gz = entry / f"{t}.csv.gz"
+        if t in EXACT_TABLES or not gz.exists():
+            continue
+        check_table(gz, prov)
+        tmp = entry / f"{t}.csv.expanded.tmp"
+        tmp.write_bytes(_read_table(gz, prov))
+        try:
+            layout[t] = compact_table(tmp, entry / f"{t}.csv.xz")
+        finally:
+            tmp.unlink()
+        sha[t] = _sha256(entry / f"{t}.csv.xz")
+        gz.unlink()
+        changed = True
+    if changed:
+        new = {**prov, "layout": layout, "sha256": sha}
+        (entry / "provenance.json").write_text(json.dumps(new, indent=1, sort_keys=True) + "\n")
+    return changed
