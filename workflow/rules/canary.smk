@@ -5,18 +5,6 @@
 #   snakemake -j1 canary                                        # one at random
 #   snakemake -j1 canary --config 'canary={runs: 3, scene: abps, seed: 2}'
 #   snakemake -j1 canary --config 'canary={run: [shakers/N128_phi0.1_B10_B20.2_trinf_gd1_s1]}'
-from fsd.runs.canary import choose
-
-
-def canary_runs():
-    """The archived runs the canary simulates again: CFG.canary.run, else a seeded
-    random choice of CFG.canary.runs among the runs the archive restores."""
-    if CFG.canary.run:
-        return list(CFG.canary.run)
-    pool = [name for name, tables in ARCHIVED.items() if "scalars" in tables]
-    if not pool:
-        return []
-    return choose(pool, CFG.canary.runs, scene=CFG.canary.scene, seed=CFG.canary.seed)
 
 
 rule canary:
@@ -33,6 +21,8 @@ rule canary:
         archive=str(ARCHIVE) if ARCHIVE is not None else "",
         runs=" ".join(f"--run {name}" for name in canary_runs()),
     threads: 1
+    conda:
+        "../envs/fsd.yaml"
     shell:
         "[ -n '{params.runs}' ] || {{ echo 'canary: the run archive restores no run of this "
         "configuration' > {log}; exit 1; }}; "

@@ -3,19 +3,6 @@
 from fsd.analysis.claims import claims_inputs
 
 
-def stale_by_figure():
-    """archive_stale: keep -- per figure, how many of its runs are restored from the
-    archive under another model revision (the claims table marks their verdicts)."""
-    if not STALE_KEPT:
-        return {}
-    out = {}
-    for fig in CFG.figures:
-        names = set().union(*figure_runs(fig).values()) if figure_runs(fig) else set()
-        if n := len(names & set(STALE_KEPT)):
-            out[fig] = n
-    return out
-
-
 rule claims:
     """A verdict, z-score and cost to decide for every claim of the paper."""
     input:

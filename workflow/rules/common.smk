@@ -9,6 +9,7 @@ from fsd.analysis.figures import module_file
 from fsd.analysis.steady import STEADY_RULE
 from fsd.cost import print_cost_report, runtime_minutes
 from fsd.runs.archive import REASONS, plan_archive, plan_summary, table_file
+from fsd.runs.canary import choose
 from fsd.workflow_config import (
     CURVES,
     FIGURES,
@@ -49,6 +50,7 @@ PLAN = (
 )
 ARCHIVED = {name: list(e.tables) for name, e in PLAN.items() if e.restorable}
 STALE_KEPT = sorted(name for name, e in PLAN.items() if e.kept)  # archive_stale: keep
+STALE = sorted(name for name, e in PLAN.items() if e.state == "stale" and not e.kept)
 if PLAN and workflow.is_main_process:
     print(plan_summary(PLAN, archived_only=CFG.archived_only), file=sys.stderr)
 
@@ -152,10 +154,11 @@ def run_source(wildcards, tables):
     if CFG.archived_only:  # never simulated: say what the archive cannot restore
         e = PLAN.get(name)
         why = REASONS[e.state] if e is not None and not e.restorable else "tables missing"
+        if e is not None and e.detail:
+            why = f"{why}: {e.detail}"
         raise ValueError(
             f"\narchived_only: the run archive cannot restore {', '.join(tables)} of "
-            f"{name} ({why}{': ' + e.detail if e is not None and e.detail else ''}); "
-            "nothing is simulated with archived_only"
+            f"{name} ({why}); nothing is simulated with archived_only"
         )
     return {"trajectory": f"results/runs/{name}.nc"}
 
@@ -183,3 +186,27 @@ def figure_input(fig):
         else:
             out[kind] = f"results/tables/{fig}/{kind}.csv"
     return out
+
+
+def stale_by_figure():
+    """archive_stale: keep -- per figure, how many of its runs are restored from the
+    archive under another model revision (the claims table marks their verdicts)."""
+    if not STALE_KEPT:
+        return {}
+    out = {}
+    for fig in CFG.figures:
+        names = set().union(*figure_runs(fig).values()) if figure_runs(fig) else set()
+        if n := len(names & set(STALE_KEPT)):
+            out[fig] = n
+    return out
+
+
+def canary_runs():
+    """The archived runs the canary simulates again: CFG.canary.run, else a seeded
+    random choice of CFG.canary.runs among the runs the archive restores."""
+    if CFG.canary.run:
+        return list(CFG.canary.run)
+    pool = [name for name, tables in ARCHIVED.items() if "scalars" in tables]
+    if not pool:
+        return []
+    return choose(pool, CFG.canary.runs, scene=CFG.canary.scene, seed=CFG.canary.seed)

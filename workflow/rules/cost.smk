@@ -23,5 +23,5 @@ rule cost:
             log=log[0],
             archived=ARCHIVED,
             measured=measured,
-            stale=[name for name, e in PLAN.items() if e.state == "stale" and not e.kept],
+            stale=STALE,
         )
