@@ -63,6 +63,9 @@ EXACT_TABLES = ("scalars", "d0")
 #: significant digits of the compact tables' floats (5e-7 relative at most: far
 #: below any of their statistical errors)
 DIGITS = 7
+#: the coordinates of the series and curves, kept to every digit (a selection such as
+#: |mu| > 0.75 must see the grid the reduction made, 0.7500000000000001 included)
+GRID_COLUMNS = ("time", "r", "theta_deg", "lon_deg", "lat_deg", "mu", "lag")
 #: the keys every provenance record has (:func:`read_provenance`)
 PROVENANCE_KEYS = ("run", "trajectory", "tables", "sha256", "model_revision")
 
@@ -103,7 +106,7 @@ def _round(value: str) -> str:
 def compact_table(src: Path, dst: Path) -> dict:
     """Write the table ``src`` (CSV) to ``dst`` (``.csv.xz``) compactly: the columns
     that hold one value in every row (the run's parameters and status) left out,
-    floats rounded to :data:`DIGITS` digits, xz-compressed (the same bytes each time).
+    floats but the coordinates (:data:`GRID_COLUMNS`) rounded to :data:`DIGITS` digits, xz-compressed (the same bytes each time).
     Returns its layout (the columns in order and the values left out), which the
     provenance keeps and :func:`restore_table` puts back."""
     with open(src, newline="") as fh:
@@ -118,7 +121,8 @@ def compact_table(src: Path, dst: Path) -> dict:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow([header[i] for i in keep])
-    w.writerows([_round(r[i]) for i in keep] for r in body)
+    exact = {i for i in keep if header[i] in GRID_COLUMNS}
+    w.writerows([r[i] if i in exact else _round(r[i]) for i in keep] for r in body)
     tmp = dst.with_name(dst.name + ".tmp")
     tmp.write_bytes(lzma.compress(buf.getvalue().encode(), preset=6))
     tmp.replace(dst)
