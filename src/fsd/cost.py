@@ -269,12 +269,16 @@ def config_cost(cfg, table=None, archived=(), measured=None) -> pd.DataFrame:
     return out
 
 
-def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None, resimulated=()) -> str:
+def cost_report(
+    cfg, cores: int = 2, table=None, archived=(), measured=None, resimulated=(), stale=()
+) -> str:
     """The text ``snakemake cost`` prints: per scene and in total, and the time on ``cores``;
-    with ``archived`` (run names the run archive holds), what is left to run, and with
+    with ``archived`` (run names the run archive holds), what is left to run, with
     ``measured`` (their CPU seconds), how the estimate compares with what they took.
     ``resimulated``: archived runs that are simulated all the same (a figure reads
-    their trajectories, which the archive does not keep); they count as left to run."""
+    their trajectories, which the archive does not keep); they count as left to run.
+    ``stale``: runs archived as configured but under another model revision
+    (fsd.model.revision): how many they are and what running them again costs."""
     again = set(resimulated) & set(archived)
     archived = [n for n in archived if n not in again]
     measured = {k: v for k, v in (measured or {}).items() if k not in again}
@@ -317,6 +321,16 @@ def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None, res
             f"({', '.join(sorted(again))}): a figure reads their trajectories, which the "
             "archive does not keep (counted as left to run)"
         )
+    if stale:
+        from .model.revision import MODEL_REVISION
+
+        st = config_cost(cfg, table, archived=stale)
+        lines.append(
+            f"stale in the run archive (made under another model revision than "
+            f"{MODEL_REVISION}, run again): {len(stale)} runs, "
+            f"{float(st['archived_cpu_h'].sum()):.2f} CPU hours of the left to run "
+            "(archive_stale=keep restores them instead)"
+        )
     if len(df) and df["measured_estimate_h"].sum():
         m, e = float(df["measured_cpu_h"].sum()), float(df["measured_estimate_h"].sum())
         lines.append(
@@ -337,13 +351,18 @@ def cost_report(cfg, cores: int = 2, table=None, archived=(), measured=None, res
 
 
 def print_cost_report(
-    cfg, cores: int = 2, log=None, archived=(), measured=None, resimulated=()
+    cfg, cores: int = 2, log=None, archived=(), measured=None, resimulated=(), stale=()
 ) -> str:
     """Print :func:`cost_report` (and write it to ``log``); the ``snakemake cost`` rule.
 
     Framed by rules of ``=``, so that it stands out of Snakemake's own lines."""
     text = cost_report(
-        cfg, cores=cores, archived=archived, measured=measured, resimulated=resimulated
+        cfg,
+        cores=cores,
+        archived=archived,
+        measured=measured,
+        resimulated=resimulated,
+        stale=stale,
     )
     bar = "=" * 78
     print(f"\n{bar}\nEXPECTED COST OF THIS CONFIGURATION\n{bar}\n{text}\n{bar}\n", flush=True)

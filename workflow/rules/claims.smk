@@ -15,6 +15,7 @@ rule claims:
     params:
         version=VERSION,
         benchmarks="results/benchmarks/simulate",
+        stale=stale_by_figure(),
     localrule: True
     conda:
         "../envs/fsd.yaml"
