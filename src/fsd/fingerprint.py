@@ -58,6 +58,14 @@ CASES: dict[str, dict] = {
     },
     "abps_rest": {**_COMMON, "phi": 0.2, "squirmer": {"B1": 0.1, "tau_r": 1.0}},
     "passive_sheared": {**_COMMON, "phi": 0.4, "squirmer": {}, "shear_rate": 1.0},
+    # the authors' contact law (docs/contact_law.md): roughness and collision spring
+    "pullers_contact_law": {
+        **_COMMON,
+        "phi": 0.4,
+        "squirmer": {"B2": 0.2},
+        "shear_rate": 3.0,
+        "repulsion": {"roughness": 0.0031622776601683794, "k_n": 1.0e4},
+    },
 }
 
 #: the observables kept of each run (trajectory variables, fsd.runs.trajectory)
