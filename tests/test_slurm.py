@@ -238,10 +238,12 @@ def test_ci_scene_under_slurm_matches_local_run(tmp_path, cluster):
 
 # -- time limits and kills ---------------------------------------------------------
 
-# N = 32, phi = 0.1 at about 0.8 s per unit time on one core (2026-12-22): t = 60 is
-# about 50 s of stepping, more than the 30 s --max-wall of a 1-minute job; t = 40
-# in a 10-minute job is killed once it has passed t = 10
-LIMIT = ("passive", 1, 60.0)
+# N = 32, phi = 0.1 at about 0.8 s per unit time on one core of a loaded machine
+# and about 0.2 s on a quiet one (2026-12-22): t = 200 is 40-160 s of stepping,
+# more than the 30 s --max-wall of a 1-minute job on either (t = 60 finished in
+# one attempt on a quiet machine); t = 40 in a 10-minute job is killed once it
+# has passed t = 10
+LIMIT = ("passive", 1, 200.0)
 KILL = ("size", 10, 40.0)
 
 

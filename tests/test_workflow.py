@@ -183,7 +183,13 @@ def test_paper_dry_run_with_slurm_profile_resources(wf, tmp_path):
     runtime = 60 * minutes
     assert f"${{SLURM_JOB_ID:+--max-wall {int(runtime - max(120, 0.1 * runtime))}}}" in block
     assert prof["retries"] >= 10  # resubmissions that carry a run through its time limits
-    assert "slurm_account=YOUR_ACCOUNT" in text
+    if "executor" in prof:
+        # the cluster executor evaluates the account when it submits: the dry run
+        # shows it as <TBD>, and the profile holds the site's placeholder
+        assert "slurm_account=<TBD>" in text
+        assert prof["default-resources"]["slurm_account"] == "YOUR_ACCOUNT"
+    else:
+        assert "slurm_account=YOUR_ACCOUNT" in text
 
 
 def test_lint_is_clean(wf):

@@ -222,3 +222,20 @@ def canary_runs():
     if not pool:
         return []
     return choose(pool, CFG.canary.runs, scene=CFG.canary.scene, seed=CFG.canary.seed)
+
+
+def workflow_cost_report(cores, log):
+    """The ``cost`` rule's report: this configuration, the archive's measured
+    CPU times, its stale runs and the runs a figure simulates again."""
+    from fsd.runs.archive import archived_cpu_seconds
+
+    measured = archived_cpu_seconds(ARCHIVE, ARCHIVED) if ARCHIVED else {}
+    return print_cost_report(
+        CFG,
+        cores=cores,
+        log=log,
+        archived=ARCHIVED,
+        measured=measured,
+        stale=STALE,
+        resimulated=trajectory_runs(),
+    )

@@ -14,15 +14,4 @@ rule cost:
         "results/logs/cost.log",
     localrule: True
     run:
-        from fsd.runs.archive import archived_cpu_seconds
-
-        measured = archived_cpu_seconds(ARCHIVE, ARCHIVED) if ARCHIVED else {}
-        print_cost_report(
-            CFG,
-            cores=workflow.cores or 1,
-            log=log[0],
-            archived=ARCHIVED,
-            measured=measured,
-            stale=STALE,
-            resimulated=trajectory_runs(),
-        )
+        workflow_cost_report(workflow.cores or 1, log[0])
